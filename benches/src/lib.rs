@@ -1,0 +1,1 @@
+//! polyroll-benches: criterion benchmarks only; see `benches/`.

@@ -1,0 +1,146 @@
+//! Assembly: (contacts, M^-1, v*) => Jacobian rows, Delassus N = J M^-1 J^T and
+//! r = J v* + c.
+//!
+//! Row k = 3 i + a of contact i uses direction d_a in (n, t1, t2). Its Jacobian acts on body a
+//! as (d, r_a x d) and on body b as -(d, r_b x d), r the lever arm from each centre of mass to
+//! the contact point. Then
+//!     N_kl = sum over bodies shared by rows k and l of s_k s_l (m^-1 d_k . d_l) + j_k . I^-1 j_l
+//! with s = +1 on side a, -1 on side b and j the signed angular Jacobian.
+//! The normal row's bias is c_n = phi / h for a gap (speculative: the contact may close exactly
+//! this step, never more) and push_out * phi / h for a penetration; with restitution e and an
+//! approach faster than the threshold, c_n = min(c_n, e u_n^-) makes the contact bounce.
+
+use super::{Contact, ContactParams, ContactRows};
+use glam::{DMat3, DVec3};
+
+/// Builds `rows`, the dense column-major Delassus `n_mat` (3m x 3m) and `r` (3m).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn assemble(
+    contacts: &[Contact],
+    positions: &[DVec3],
+    inv_mass: &[f64],
+    inv_inertia_world: &[DMat3],
+    v_free: &[DVec3],
+    w_free: &[DVec3],
+    h: f64,
+    params: &ContactParams,
+    rows: &mut Vec<ContactRows>,
+    n_mat: &mut Vec<f64>,
+    r: &mut Vec<f64>,
+) {
+    let m = contacts.len();
+    let dim = 3 * m;
+    rows.clear();
+    r.clear();
+    for c in contacts {
+        let (a, b) = (c.body_a, c.body_b);
+        let ra = c.point - positions[a];
+        let rb = c.point - positions[b];
+        let dirs = [c.normal, c.tangents[0], c.tangents[1]];
+        let mut row = ContactRows {
+            inv_mass_a: inv_mass[a],
+            inv_mass_b: inv_mass[b],
+            ..Default::default()
+        };
+        let va = v_free[a] + w_free[a].cross(ra);
+        let vb = v_free[b] + w_free[b].cross(rb);
+        for (k, d) in dirs.iter().enumerate() {
+            row.ang_a[k] = ra.cross(*d);
+            row.ang_w_a[k] = inv_inertia_world[a] * row.ang_a[k];
+            row.ang_b[k] = -rb.cross(*d);
+            row.ang_w_b[k] = inv_inertia_world[b] * row.ang_b[k];
+        }
+        let u_n = c.normal.dot(va - vb);
+        let mut bias = if c.gap >= 0.0 {
+            c.gap / h
+        } else {
+            params.push_out * c.gap / h
+        };
+        if c.restitution > 0.0 && u_n < -params.restitution_threshold {
+            bias = bias.min(c.restitution * u_n);
+        }
+        r.push(u_n + bias);
+        r.push(c.tangents[0].dot(va - vb));
+        r.push(c.tangents[1].dot(va - vb));
+        rows.push(row);
+    }
+    n_mat.clear();
+    n_mat.resize(dim * dim, 0.0);
+    for (j, (cj, rj)) in contacts.iter().zip(rows.iter()).enumerate() {
+        let dj = [cj.normal, cj.tangents[0], cj.tangents[1]];
+        for (i, (ci, ri)) in contacts.iter().zip(rows.iter()).enumerate().take(j + 1) {
+            let di = [ci.normal, ci.tangents[0], ci.tangents[1]];
+            // For each pair of sides sharing a body: (sign_i, sign_j, ang_i, ang_w_j, 1/m).
+            let sides = [
+                (
+                    ci.body_a,
+                    cj.body_a,
+                    1.0,
+                    &ri.ang_a,
+                    &rj.ang_w_a,
+                    ri.inv_mass_a,
+                ),
+                (
+                    ci.body_a,
+                    cj.body_b,
+                    -1.0,
+                    &ri.ang_a,
+                    &rj.ang_w_b,
+                    ri.inv_mass_a,
+                ),
+                (
+                    ci.body_b,
+                    cj.body_a,
+                    -1.0,
+                    &ri.ang_b,
+                    &rj.ang_w_a,
+                    ri.inv_mass_b,
+                ),
+                (
+                    ci.body_b,
+                    cj.body_b,
+                    1.0,
+                    &ri.ang_b,
+                    &rj.ang_w_b,
+                    ri.inv_mass_b,
+                ),
+            ];
+            for ka in 0..3 {
+                for kb in 0..3 {
+                    let mut v = 0.0;
+                    for (bi, bj, sign, ang_i, ang_w_j, im) in sides {
+                        if bi == bj {
+                            v += sign * im * di[ka].dot(dj[kb]) + ang_i[ka].dot(ang_w_j[kb]);
+                        }
+                    }
+                    let (row, col) = (3 * i + ka, 3 * j + kb);
+                    n_mat[col * dim + row] = v;
+                    n_mat[row * dim + col] = v;
+                }
+            }
+        }
+    }
+}
+
+/// Applies impulses: v += M^-1 J^T lambda, per body.
+pub(crate) fn apply_impulses(
+    contacts: &[Contact],
+    rows: &[ContactRows],
+    lambda: &[f64],
+    v: &mut [DVec3],
+    w: &mut [DVec3],
+) {
+    for (i, (c, row)) in contacts.iter().zip(rows).enumerate() {
+        let dirs = [c.normal, c.tangents[0], c.tangents[1]];
+        for k in 0..3 {
+            let l = lambda[3 * i + k];
+            if l == 0.0 {
+                continue;
+            }
+            v[c.body_a] += dirs[k] * (l * row.inv_mass_a);
+            w[c.body_a] += row.ang_w_a[k] * l;
+            v[c.body_b] -= dirs[k] * (l * row.inv_mass_b);
+            w[c.body_b] += row.ang_w_b[k] * l;
+        }
+    }
+}

@@ -1,0 +1,228 @@
+//! Contact: detection of contact points, assembly of the Delassus operator, and the impulse
+//! solve. The cone complementarity problem is solved with the lagged-cone fixed point of conic
+//! QPs in clarabel ([`conic`]), after a fast path that guesses the sticking active set and
+//! solves a small linear system with faer ([`fast_path`]). `clarabel` appears only here.
+//!
+//! Symbols (per contact i, 3 rows: normal n, tangents t1, t2):
+//! - J: contact Jacobian, u = J v (contact-frame relative velocity, m/s);
+//! - N = J M^-1 J^T: Delassus operator (1/kg), R = eps_R diag(N): regularisation;
+//! - r = J v* + c: free contact velocity plus the gap term c_n = phi / h (m/s);
+//! - lambda: impulses (N s), with lambda_n >= 0 and ||lambda_t|| <= mu lambda_n.
+
+pub(crate) mod assemble;
+pub(crate) mod conic;
+pub(crate) mod detect;
+pub(crate) mod fast_path;
+pub(crate) mod solve;
+
+use crate::error::{BuildError, check};
+use glam::DVec3;
+
+/// Which pair of shapes a collision pair is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PairKind {
+    /// Vertices of a polyhedron (body a) against a half-space (body b).
+    PolyhedronHalfSpace,
+    /// A sphere (body a) against a half-space (body b).
+    SphereHalfSpace,
+    /// A sphere (body a) kept inside a convex polyhedron (body b), touching its inner faces.
+    SphereInPolyhedron,
+}
+
+/// A pair of bodies whose shapes can touch, with the contact's material.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollisionPair {
+    /// The body whose features generate contact points.
+    pub a: usize,
+    /// The other body.
+    pub b: usize,
+    /// Shape pair.
+    pub kind: PairKind,
+    /// Coulomb friction coefficient mu; >= 0.
+    pub friction: f64,
+    /// Newton restitution coefficient e in [0, 1]; 0 = plastic impact.
+    pub restitution: f64,
+}
+
+/// Tuning of contact detection and the impulse solve. Defaults suit metre-and-kilogram scenes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactParams {
+    /// A feature is a contact when its gap is below this margin (m) plus twice the distance it
+    /// approaches in one step; > 0.
+    pub margin: f64,
+    /// Regularisation R = `regularization` * diag(N), dimensionless; > 0. Makes the QP strictly
+    /// convex; a sticking contact creeps at |u_t| = R |lambda_t| (about 1e-10 m/s for a 1 kg box).
+    pub regularization: f64,
+    /// Fraction of a penetration removed per step, in (0, 1].
+    pub push_out: f64,
+    /// Approach speeds below this (m/s) never bounce, whatever the restitution; >= 0.
+    pub restitution_threshold: f64,
+    /// Relative change of the normal impulses at which the lagged-cone iteration stops; > 0.
+    pub fixed_point_tolerance: f64,
+    /// Most lagged-cone iterations per step; >= 1.
+    pub max_fixed_point_iterations: u32,
+    /// Try the sticking active-set fast path before clarabel.
+    pub fast_path: bool,
+    /// Clarabel's gap and feasibility tolerances (relative, on the scaled problem); > 0.
+    pub solver_tolerance: f64,
+    /// Clarabel's iteration limit; >= 1.
+    pub solver_max_iterations: u32,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        Self {
+            margin: 2e-3,
+            regularization: 1e-7,
+            push_out: 0.2,
+            restitution_threshold: 0.05,
+            fixed_point_tolerance: 1e-7,
+            max_fixed_point_iterations: 25,
+            fast_path: true,
+            solver_tolerance: 1e-9,
+            solver_max_iterations: 100,
+        }
+    }
+}
+
+impl ContactParams {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), BuildError> {
+        check::positive("contact.margin", self.margin, "m")?;
+        check::within(
+            "contact.regularization",
+            self.regularization,
+            1e-14,
+            1e-2,
+            "",
+        )?;
+        check::within("contact.push_out", self.push_out, 1e-6, 1.0, "")?;
+        check::non_negative(
+            "contact.restitution_threshold",
+            self.restitution_threshold,
+            "m/s",
+        )?;
+        check::within(
+            "contact.fixed_point_tolerance",
+            self.fixed_point_tolerance,
+            1e-14,
+            1e-1,
+            "",
+        )?;
+        check::within(
+            "contact.solver_tolerance",
+            self.solver_tolerance,
+            1e-14,
+            1e-2,
+            "",
+        )?;
+        if self.max_fixed_point_iterations == 0 {
+            return Err(BuildError::OutOfRange {
+                field: "contact.max_fixed_point_iterations".into(),
+                value: 0.0,
+                allowed: "[1, inf)".into(),
+            });
+        }
+        if self.solver_max_iterations == 0 {
+            return Err(BuildError::OutOfRange {
+                field: "contact.solver_max_iterations".into(),
+                value: 0.0,
+                allowed: "[1, inf)".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One contact point found this step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Index of the collision pair it came from.
+    pub pair: usize,
+    /// Body a (its feature generated the point) and body b.
+    pub body_a: usize,
+    /// Body b.
+    pub body_b: usize,
+    /// Contact point on body a, world frame, m.
+    pub point: DVec3,
+    /// Unit normal, world frame, pointing from b toward a (u_n > 0 separates).
+    pub normal: DVec3,
+    /// Unit tangents completing a right-handed frame (n, t1, t2).
+    pub tangents: [DVec3; 2],
+    /// Signed gap phi, in m (negative = penetration).
+    pub gap: f64,
+    /// Stable id of the feature: pair index << 32 | vertex or face index.
+    pub feature: u64,
+    /// Coulomb friction coefficient mu.
+    pub friction: f64,
+    /// Newton restitution coefficient e.
+    pub restitution: f64,
+}
+
+/// Lever arms and inverse-mass-weighted Jacobian of one contact, per body side.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct ContactRows {
+    /// r x d for d in (n, t1, t2), body a (world, m).
+    pub ang_a: [DVec3; 3],
+    /// I_a^-1 (r x d), body a (1/(kg m)).
+    pub ang_w_a: [DVec3; 3],
+    /// Same for body b, with the sign of b (its Jacobian is -d, -(r x d)).
+    pub ang_b: [DVec3; 3],
+    /// I_b^-1 (r x d), body b.
+    pub ang_w_b: [DVec3; 3],
+    /// Inverse masses, 1/kg.
+    pub inv_mass_a: f64,
+    /// Inverse mass of body b.
+    pub inv_mass_b: f64,
+}
+
+/// Which method produced the contact impulses of a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SolvePath {
+    /// No contact this step.
+    #[default]
+    NoContact,
+    /// The active-set guess satisfied the QP's optimality conditions.
+    FastPath,
+    /// Clarabel solved the lagged-cone QPs.
+    Clarabel,
+}
+
+/// Clarabel's final status, copied so that step statistics stay `Copy`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum QpStatus {
+    /// Clarabel did not run this step.
+    #[default]
+    NotRun,
+    /// Solved to tolerance.
+    Solved,
+    /// Solved to reduced tolerance.
+    AlmostSolved,
+    /// Any other status (the step returns an error).
+    Failed,
+}
+
+/// Diagnostics of one contact solve.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolveStats {
+    /// Which path produced the impulses.
+    pub path: SolvePath,
+    /// Clarabel's last status.
+    pub status: QpStatus,
+    /// Active-set guesses tried by the fast path.
+    pub fast_path_attempts: u32,
+    /// Lagged-cone iterations (clarabel solves).
+    pub fixed_point_iterations: u32,
+    /// Whether the lagged-cone iteration met its tolerance.
+    pub fixed_point_converged: bool,
+    /// Total interior-point iterations over the clarabel solves.
+    pub qp_iterations: u32,
+    /// Largest relative change of the normal impulses in the last lagged-cone iteration.
+    pub fixed_point_residual: f64,
+    /// Largest cone violation max(||lambda_t|| - mu lambda_n, -lambda_n), in N s.
+    pub cone_violation: f64,
+    /// Largest complementarity |lambda_n w_n|, in N s * m/s.
+    pub complementarity: f64,
+    /// Contacts with a positive normal impulse.
+    pub active_contacts: usize,
+}
