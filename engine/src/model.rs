@@ -59,6 +59,12 @@ impl Model {
         &self.contact
     }
 
+    /// The same model with one more force callback.
+    pub fn with_callback(mut self, callback: Arc<dyn ForceCallback>) -> Self {
+        self.callbacks.push(callback);
+        self
+    }
+
     /// Kinetic energy of every movable body, in J: 1/2 m v^2 + 1/2 w . I_world w.
     pub fn kinetic_energy(&self, state: &State) -> f64 {
         self.bodies

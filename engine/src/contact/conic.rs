@@ -18,21 +18,35 @@
 //! (b_i, lambda_t1,i, lambda_t2,i) in SOC(3), b_i = mu_i lambda_n,i^(k) / s_lambda.
 //! One solver per contact count m is kept and updated in place (P, q, b change; A never does).
 
-use super::{Contact, ContactParams, QpStatus};
+use super::{ContactParams, QpStatus};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 
-/// Smallest friction bound, in scaled impulse units: keeps every cone's interior non-empty.
-const BOUND_FLOOR: f64 = 1e-10;
+/// Smallest friction bound, relative to the largest bound (and at least 1e-12 in scaled impulse
+/// units): keeps every cone's interior non-empty without letting an open contact rub.
+const BOUND_FLOOR: f64 = 1e-8;
+
+/// Scaled impulse below which the lagged-cone residual is measured absolutely: the scaled unit
+/// is the impulse that cancels the largest free contact velocity.
+const IMPULSE_RESOLUTION: f64 = 1.0;
+
+/// Anderson acceleration memory (iterates kept) of the lagged-cone fixed point.
+const ANDERSON_MEMORY: usize = 3;
 
 /// Solvers (one per contact count) and buffers, reused from step to step.
 #[derive(Default)]
 pub(crate) struct ConicSolver {
     solvers: Vec<Option<Box<DefaultSolver<f64>>>>,
+    robust: Option<Box<DefaultSolver<f64>>>,
     p_vals: Vec<f64>,
     q: Vec<f64>,
     b: Vec<f64>,
-    lambda_n_prev: Vec<f64>,
+    /// Current iterate x_k of the lagged normal impulses (scaled units), one per contact.
+    x: Vec<f64>,
+    /// Anderson acceleration history: residuals f = g(x) - x and images g(x), newest last.
+    hist_f: Vec<Vec<f64>>,
+    hist_g: Vec<Vec<f64>>,
+    next_x: Vec<f64>,
 }
 
 /// The outcome of the lagged-cone iteration.
@@ -51,14 +65,14 @@ pub(crate) struct ConicResult {
     pub residual: f64,
 }
 
-fn settings(params: &ContactParams) -> DefaultSettings<f64> {
+fn settings(params: &ContactParams, robust: bool) -> DefaultSettings<f64> {
     DefaultSettings {
         verbose: false,
         presolve_enable: false,
-        equilibrate_enable: false,
+        equilibrate_enable: robust,
         input_sparse_dropzeros: false,
-        iterative_refinement_enable: false,
-        max_iter: params.solver_max_iterations,
+        iterative_refinement_enable: robust,
+        max_iter: params.solver_max_iterations * if robust { 2 } else { 1 },
         tol_gap_abs: params.solver_tolerance,
         tol_gap_rel: params.solver_tolerance,
         tol_feas: params.solver_tolerance,
@@ -121,21 +135,27 @@ impl ConicSolver {
 
     /// Lagged-cone fixed point starting from the normal impulse guess `lambda_n_guess` (N s, one
     /// per contact). Writes the impulses to `lambda` (N s, 3 per contact).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve(
         &mut self,
         n_mat: &[f64],
         r: &[f64],
-        contacts: &[Contact],
+        friction: &[f64],
         lambda_n_guess: &[f64],
         params: &ContactParams,
+        robust: bool,
         lambda: &mut [f64],
     ) -> ConicResult {
-        let m = contacts.len();
+        let m = friction.len();
         let (d_scale, v_scale) = self.fill_objective(n_mat, r, params.regularization);
         let s_lambda = v_scale / d_scale;
-        self.lambda_n_prev.clear();
-        self.lambda_n_prev
+        self.x.clear();
+        self.x
             .extend(lambda_n_guess.iter().map(|l| l.max(0.0) / s_lambda));
+        for h in self.hist_f.iter_mut().chain(self.hist_g.iter_mut()) {
+            h.clear();
+        }
+        let mut hist_len = 0usize;
         let mut result = ConicResult {
             status: QpStatus::NotRun,
             failure: None,
@@ -147,13 +167,27 @@ impl ConicSolver {
         for _ in 0..params.max_fixed_point_iterations {
             self.b.clear();
             self.b.resize(4 * m, 0.0);
-            for (i, c) in contacts.iter().enumerate() {
-                self.b[m + 3 * i] = (c.friction * self.lambda_n_prev[i]).max(BOUND_FLOOR);
+            let max_bound = friction
+                .iter()
+                .zip(&self.x)
+                .fold(0.0f64, |a, (mu, x)| a.max(mu * x));
+            let floor = (BOUND_FLOOR * max_bound).max(1e-12);
+            for (i, mu) in friction.iter().enumerate() {
+                self.b[m + 3 * i] = (mu * self.x[i]).max(floor);
             }
             if self.solvers.len() <= m {
                 self.solvers.resize_with(m + 1, || None);
             }
-            let solver: &mut DefaultSolver<f64> = match &mut self.solvers[m] {
+            let slot = if robust {
+                // Rare fallback: a fresh solver with equilibration and iterative refinement.
+                &mut self.robust
+            } else {
+                &mut self.solvers[m]
+            };
+            if robust {
+                *slot = None;
+            }
+            let solver: &mut DefaultSolver<f64> = match slot {
                 Some(solver) => {
                     let updated = solver
                         .update_P(&self.p_vals)
@@ -170,9 +204,15 @@ impl ConicSolver {
                     let mut cones = Vec::with_capacity(m + 1);
                     cones.push(SupportedConeT::NonnegativeConeT(m));
                     cones.extend((0..m).map(|_| SupportedConeT::SecondOrderConeT(3)));
-                    let solver =
-                        DefaultSolver::new(&p, &self.q, &a, &self.b, &cones, settings(params))
-                            .expect("contact QP dimensions are consistent by construction");
+                    let solver = DefaultSolver::new(
+                        &p,
+                        &self.q,
+                        &a,
+                        &self.b,
+                        &cones,
+                        settings(params, robust),
+                    )
+                    .expect("contact QP dimensions are consistent by construction");
                     slot.insert(Box::new(solver))
                 }
             };
@@ -190,29 +230,124 @@ impl ConicSolver {
             if result.status == QpStatus::Failed {
                 return result;
             }
-            // Convergence of the normal impulses of the contacts with friction.
-            let x = &solver.solution.x;
-            let mut max_ln = 0.0f64;
-            let mut max_change = 0.0f64;
-            for (i, c) in contacts.iter().enumerate() {
-                let ln = x[3 * i].max(0.0);
-                max_ln = max_ln.max(ln);
-                if c.friction > 0.0 {
-                    max_change = max_change.max((ln - self.lambda_n_prev[i]).abs());
-                }
-            }
-            for (l, xi) in lambda.iter_mut().zip(x.iter()) {
+            // g(x_k): the normal impulses of this QP. Residual f = g - x over contacts with
+            // friction (a frictionless contact's bound does not depend on x).
+            let x_sol = &solver.solution.x;
+            for (l, xi) in lambda.iter_mut().zip(x_sol.iter()) {
                 *l = xi * s_lambda;
             }
-            for (i, prev) in self.lambda_n_prev.iter_mut().enumerate() {
-                *prev = x[3 * i].max(0.0);
+            let mut max_g = 0.0f64;
+            let mut max_f = 0.0f64;
+            if self.hist_f.len() < ANDERSON_MEMORY + 1 {
+                self.hist_f.resize_with(ANDERSON_MEMORY + 1, Vec::new);
+                self.hist_g.resize_with(ANDERSON_MEMORY + 1, Vec::new);
             }
-            result.residual = max_change / max_ln.max(1e-12);
+            // Rotate the history so that slot `hist_len` (or the last) receives the newest.
+            if hist_len == ANDERSON_MEMORY + 1 {
+                self.hist_f.rotate_left(1);
+                self.hist_g.rotate_left(1);
+                hist_len -= 1;
+            }
+            {
+                let (f, g) = (&mut self.hist_f[hist_len], &mut self.hist_g[hist_len]);
+                f.clear();
+                g.clear();
+                for (i, mu) in friction.iter().enumerate() {
+                    let gi = x_sol[3 * i].max(0.0);
+                    let fi = if *mu > 0.0 { gi - self.x[i] } else { 0.0 };
+                    max_g = max_g.max(gi);
+                    max_f = max_f.max(fi.abs());
+                    g.push(gi);
+                    f.push(fi);
+                }
+            }
+            hist_len += 1;
+            // Relative to the largest normal impulse, but never finer than IMPULSE_RESOLUTION
+            // of the scaled unit (an impulse that small is zero to the solver's accuracy).
+            result.residual = max_f / max_g.max(IMPULSE_RESOLUTION);
             if result.residual <= params.fixed_point_tolerance {
                 result.converged = true;
                 break;
             }
+            anderson_step(
+                &self.hist_f[..hist_len],
+                &self.hist_g[..hist_len],
+                &mut self.next_x,
+            );
+            std::mem::swap(&mut self.x, &mut self.next_x);
         }
         result
     }
+}
+
+/// Anderson acceleration (type II, Walker & Ni 2011) of x = g(x) from the newest iterates:
+/// with dF, dG the differences of successive residuals f = g - x and images g,
+/// gamma = argmin ||f_k - dF gamma||, x_{k+1} = max(0, g_k - dG gamma). With one iterate this is
+/// the plain fixed-point step x_{k+1} = g_k. The least-squares problem (at most
+/// ANDERSON_MEMORY unknowns) is solved through its regularised normal equations.
+fn anderson_step(f: &[Vec<f64>], g: &[Vec<f64>], out: &mut Vec<f64>) {
+    let k = f.len() - 1;
+    let (fk, gk) = (&f[k], &g[k]);
+    out.clear();
+    out.extend_from_slice(gk);
+    if k == 0 {
+        return;
+    }
+    let n = fk.len();
+    let d = |h: &[Vec<f64>], j: usize, i: usize| h[j + 1][i] - h[j][i];
+    let mut a = [[0.0f64; ANDERSON_MEMORY]; ANDERSON_MEMORY];
+    let mut rhs = [0.0f64; ANDERSON_MEMORY];
+    for p in 0..k {
+        for (q, apq) in a[p].iter_mut().enumerate().take(k) {
+            *apq = (0..n).map(|i| d(f, p, i) * d(f, q, i)).sum();
+        }
+        rhs[p] = (0..n).map(|i| d(f, p, i) * fk[i]).sum();
+    }
+    let trace: f64 = (0..k).map(|p| a[p][p]).sum();
+    if trace.is_nan() || trace <= 0.0 {
+        return;
+    }
+    for (p, row) in a.iter_mut().enumerate().take(k) {
+        row[p] += 1e-12 * trace;
+    }
+    let Some(gamma) = solve_small(&mut a, &mut rhs, k) else {
+        return;
+    };
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut v = gk[i];
+        for (p, gp) in gamma.iter().enumerate().take(k) {
+            v -= gp * d(g, p, i);
+        }
+        *o = v.max(0.0);
+    }
+}
+
+/// Gaussian elimination with partial pivoting on the leading k x k block.
+fn solve_small(
+    a: &mut [[f64; ANDERSON_MEMORY]; ANDERSON_MEMORY],
+    b: &mut [f64; ANDERSON_MEMORY],
+    k: usize,
+) -> Option<[f64; ANDERSON_MEMORY]> {
+    for c in 0..k {
+        let p = (c..k).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
+        if a[p][c].abs() < 1e-300 {
+            return None;
+        }
+        a.swap(c, p);
+        b.swap(c, p);
+        let pivot_row = a[c];
+        for r in (c + 1)..k {
+            let factor = a[r][c] / pivot_row[c];
+            for (arj, pj) in a[r].iter_mut().zip(pivot_row.iter()).take(k).skip(c) {
+                *arj -= factor * pj;
+            }
+            b[r] -= factor * b[c];
+        }
+    }
+    let mut x = [0.0; ANDERSON_MEMORY];
+    for c in (0..k).rev() {
+        let s: f64 = ((c + 1)..k).map(|j| a[c][j] * x[j]).sum();
+        x[c] = (b[c] - s) / a[c][c];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
 }

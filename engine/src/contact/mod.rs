@@ -76,7 +76,7 @@ impl Default for ContactParams {
             regularization: 1e-7,
             push_out: 0.2,
             restitution_threshold: 0.05,
-            fixed_point_tolerance: 1e-7,
+            fixed_point_tolerance: 1e-6,
             max_fixed_point_iterations: 25,
             fast_path: true,
             solver_tolerance: 1e-9,
@@ -225,4 +225,6 @@ pub struct SolveStats {
     pub complementarity: f64,
     /// Contacts with a positive normal impulse.
     pub active_contacts: usize,
+    /// Clarabel solves that failed and were retried with equilibration and refinement.
+    pub robust_retries: u32,
 }

@@ -6,7 +6,7 @@
 //! 3. Otherwise the lagged-cone fixed point in clarabel ([`super::conic`]), started from the
 //!    previous step's normal impulses (or the fast path's estimate for new contacts).
 
-use super::conic::ConicSolver;
+use super::conic::{ConicResult, ConicSolver};
 use super::fast_path::{self, FastPathScratch};
 use super::{Contact, ContactParams, QpStatus, SolvePath, SolveStats};
 use crate::state::ContactMemory;
@@ -18,6 +18,43 @@ pub(crate) struct SolveScratch {
     pub conic: ConicSolver,
     pub lambda_n_guess: Vec<f64>,
     pub warm: Vec<Option<[f64; 3]>>,
+    /// Contacts given to the QP, and the reduced problem.
+    pub included: Vec<bool>,
+    index: Vec<usize>,
+    sub_n: Vec<f64>,
+    sub_r: Vec<f64>,
+    sub_friction: Vec<f64>,
+    sub_guess: Vec<f64>,
+    sub_lambda: Vec<f64>,
+}
+
+/// Copies the included contacts' rows of (N, r, mu, guess) into the reduced problem.
+fn gather(n_mat: &[f64], r: &[f64], contacts: &[Contact], s: &mut SolveScratch) {
+    let dim = r.len();
+    s.index.clear();
+    s.index
+        .extend((0..contacts.len()).filter(|&i| s.included[i]));
+    let k = s.index.len();
+    s.sub_n.clear();
+    s.sub_n.resize(9 * k * k, 0.0);
+    s.sub_r.clear();
+    s.sub_friction.clear();
+    s.sub_guess.clear();
+    s.sub_lambda.clear();
+    s.sub_lambda.resize(3 * k, 0.0);
+    for (cj, &j) in s.index.iter().enumerate() {
+        for aj in 0..3 {
+            let col = 3 * j + aj;
+            for (ci, &i) in s.index.iter().enumerate() {
+                for ai in 0..3 {
+                    s.sub_n[(3 * cj + aj) * 3 * k + 3 * ci + ai] = n_mat[col * dim + 3 * i + ai];
+                }
+            }
+            s.sub_r.push(r[col]);
+        }
+        s.sub_friction.push(contacts[j].friction);
+        s.sub_guess.push(s.lambda_n_guess[j]);
+    }
 }
 
 /// A failed clarabel solve: (status, iterations).
@@ -75,7 +112,13 @@ pub(crate) fn solve(
             return Ok(stats);
         }
     }
+    // Initial guess of the normal impulses, and the contacts given to the QP: those that pushed
+    // last step, that are closing, or that the fast path found pushing. The others are checked
+    // afterwards (w_n >= 0) and added if they would close.
+    let v_scale = r.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-12);
+    let v_tol = 1e-9 * v_scale;
     scratch.lambda_n_guess.clear();
+    scratch.included.clear();
     for i in 0..m {
         let g = match scratch.warm[i] {
             Some(l) => l[0],
@@ -83,18 +126,75 @@ pub(crate) fn solve(
             None => 0.0,
         };
         scratch.lambda_n_guess.push(g.max(0.0));
+        scratch
+            .included
+            .push(g > 0.0 || r[3 * i] < v_tol || (fast_tried && lambda[3 * i] > 0.0));
     }
-    let res = scratch
-        .conic
-        .solve(n_mat, r, contacts, &scratch.lambda_n_guess, params, lambda);
     stats.path = SolvePath::Clarabel;
-    stats.status = res.status;
-    stats.fixed_point_iterations = res.fixed_point_iterations;
-    stats.qp_iterations = res.qp_iterations;
-    stats.fixed_point_converged = res.converged;
-    stats.fixed_point_residual = res.residual;
-    if let Some(failure) = res.failure {
-        return Err(failure);
+    for _round in 0..4 {
+        gather(n_mat, r, contacts, scratch);
+        let mut res = scratch.conic.solve(
+            &scratch.sub_n,
+            &scratch.sub_r,
+            &scratch.sub_friction,
+            &scratch.sub_guess,
+            params,
+            false,
+            &mut scratch.sub_lambda,
+        );
+        if res.failure.is_some() {
+            let retry = scratch.conic.solve(
+                &scratch.sub_n,
+                &scratch.sub_r,
+                &scratch.sub_friction,
+                &scratch.sub_guess,
+                params,
+                true,
+                &mut scratch.sub_lambda,
+            );
+            stats.robust_retries += 1;
+            res.fixed_point_iterations += retry.fixed_point_iterations;
+            res.qp_iterations += retry.qp_iterations;
+            res = ConicResult {
+                fixed_point_iterations: res.fixed_point_iterations,
+                qp_iterations: res.qp_iterations,
+                ..retry
+            };
+        }
+        stats.status = res.status;
+        stats.fixed_point_iterations += res.fixed_point_iterations;
+        stats.qp_iterations += res.qp_iterations;
+        stats.fixed_point_converged = res.converged;
+        stats.fixed_point_residual = res.residual;
+        if let Some(failure) = res.failure {
+            return Err(failure);
+        }
+        // Scatter, then check the excluded contacts.
+        lambda.iter_mut().for_each(|l| *l = 0.0);
+        for (k, &i) in scratch.index.iter().enumerate() {
+            lambda[3 * i..3 * i + 3].copy_from_slice(&scratch.sub_lambda[3 * k..3 * k + 3]);
+        }
+        let mut added = false;
+        for i in 0..m {
+            if scratch.included[i] {
+                continue;
+            }
+            let row = 3 * i;
+            let mut w = r[row];
+            for (k, l) in lambda.iter().enumerate() {
+                w += n_mat[k * 3 * m + row] * l;
+            }
+            if w < -v_tol {
+                scratch.included[i] = true;
+                added = true;
+            }
+        }
+        if !added {
+            break;
+        }
+        for (k, &i) in scratch.index.iter().enumerate() {
+            scratch.lambda_n_guess[i] = scratch.sub_lambda[3 * k].max(0.0);
+        }
     }
     debug_assert_ne!(stats.status, QpStatus::NotRun);
     finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
