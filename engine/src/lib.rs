@@ -45,7 +45,10 @@ pub mod state;
 pub mod world;
 
 pub use body::{Body, BodyId, BodyKind, PrescribedMotion};
-pub use contact::{Contact, ContactParams, PairKind, QpStatus, SolvePath, SolveStats};
+pub use contact::{
+    Contact, ContactParams, ImpulseProblem, ImpulseSolver, PairKind, QpStatus, SolvePath,
+    SolveStats,
+};
 pub use error::{BuildError, StepError};
 pub use force::{AnchorPoint, Attachment, ForceCallback, MovingPoint, Spring, Wrench};
 pub use inertia::principal_axes;

@@ -59,6 +59,14 @@ impl Model {
         &self.contact
     }
 
+    /// The same model with other contact tuning (validated by [`ContactParams::validate`] when
+    /// built through [`ModelBuilder::contact_params`]; here the caller vouches for it).
+    pub fn with_contact_params(mut self, params: ContactParams) -> Self {
+        debug_assert!(params.validate().is_ok());
+        self.contact = params;
+        self
+    }
+
     /// The same model with one more force callback.
     pub fn with_callback(mut self, callback: Arc<dyn ForceCallback>) -> Self {
         self.callbacks.push(callback);

@@ -149,6 +149,15 @@ impl World {
         &self.stats
     }
 
+    /// The impulse problem the last step solved (for benchmarks and solver studies).
+    pub fn impulse_problem(&self) -> contact::ImpulseProblem {
+        contact::ImpulseProblem {
+            delassus: self.workspace.n_mat.clone(),
+            free_velocity: self.workspace.r.clone(),
+            contacts: self.workspace.contacts.clone(),
+        }
+    }
+
     /// Advances the state by `h` seconds. On error the state is left as it was.
     ///
     /// The stages, in order:

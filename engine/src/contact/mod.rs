@@ -228,3 +228,54 @@ pub struct SolveStats {
     /// Clarabel solves that failed and were retried with equilibration and refinement.
     pub robust_retries: u32,
 }
+
+/// A standalone impulse problem (N, r and the contacts), as assembled by the last step of a
+/// [`crate::World`]: for benchmarks and for studying the solver outside the step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImpulseProblem {
+    /// Delassus operator N, dense, column-major, 3m x 3m, in 1/kg.
+    pub delassus: Vec<f64>,
+    /// Free contact velocity with gap term, r = J v* + c, 3m, in m/s.
+    pub free_velocity: Vec<f64>,
+    /// The contacts (their friction and feature ids are used).
+    pub contacts: Vec<Contact>,
+}
+
+/// The step's impulse solve on its own: fast path, else the lagged-cone clarabel QPs.
+#[derive(Default)]
+pub struct ImpulseSolver {
+    scratch: solve::SolveScratch,
+    lambda: Vec<f64>,
+}
+
+impl ImpulseSolver {
+    /// A solver with empty scratch (it grows on first use).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Solves `problem` with `params` (set `params.fast_path = false` to force clarabel), warm
+    /// started from `memory`. Returns the statistics, or clarabel's failing status.
+    pub fn solve(
+        &mut self,
+        problem: &ImpulseProblem,
+        params: &ContactParams,
+        memory: &[crate::state::ContactMemory],
+    ) -> Result<SolveStats, String> {
+        solve::solve(
+            &problem.delassus,
+            &problem.free_velocity,
+            &problem.contacts,
+            memory,
+            params,
+            &mut self.scratch,
+            &mut self.lambda,
+        )
+        .map_err(|(status, iterations)| format!("{status} after {iterations} iterations"))
+    }
+
+    /// Impulses of the last solve, N s (normal, t1, t2 per contact).
+    pub fn impulses(&self) -> &[f64] {
+        &self.lambda
+    }
+}
