@@ -44,10 +44,11 @@ fn demo() {
             let h = 1e-3;
             let start = std::time::Instant::now();
             let steps = 10_000;
-            let mut fast = 0usize;
+            let (mut fast, mut clarabel) = (0usize, 0usize);
             for _ in 0..steps {
                 match world.step(h) {
                     Ok(s) if s.solve.path == polyroll_engine::SolvePath::FastPath => fast += 1,
+                    Ok(s) if s.solve.path == polyroll_engine::SolvePath::Clarabel => clarabel += 1,
                     Ok(_) => {}
                     Err(e) => {
                         eprintln!("error: {e}");
@@ -59,10 +60,12 @@ fn demo() {
             let x = world.state().bodies[scene.frame.0].position;
             println!(
                 "  octagon with a driven moving mass, {steps} steps of 1 ms: frame moved \
-                 {:+.3} m in x, {:.0} steps/s, {:.1} % fast path",
+                 {:+.3} m in x, {:.0} steps/s; steps on the fast path {:.1} %, on clarabel {:.2} %, \
+                 airborne the rest",
                 x.x,
                 steps as f64 / wall,
-                100.0 * fast as f64 / steps as f64
+                100.0 * fast as f64 / steps as f64,
+                100.0 * clarabel as f64 / steps as f64
             );
         }
         Err(e) => eprintln!("error: {e}"),

@@ -1,29 +1,49 @@
-//! Fast path: guess the active set (which contacts stick, which are open), solve the small
-//! regularised linear system with faer, and accept the result only if it satisfies the QP's
-//! optimality (KKT) conditions:
-//! - a sticking contact has lambda_n > 0 and lambda strictly inside its cone,
-//!   ||lambda_t|| < mu lambda_n, with w = (N + R) lambda + r = 0 on its rows;
-//! - an open contact has lambda = 0 and w_n >= 0 (it does not close).
+//! Fast path: guess the active set — for every contact whether it is open, sticks, or slides
+//! with a given friction direction — solve the small linear system it implies with faer (LU with
+//! partial pivoting), and accept the result only if it satisfies the optimality (KKT) conditions
+//! of the lagged-cone QP at its own fixed point (bound = mu lambda_n), i.e. exact Coulomb:
+//! - stick: lambda_n > 0, ||lambda_t|| < mu lambda_n, w = (N + R) lambda + r = 0 on its 3 rows;
+//! - slide with direction d (unit, tangent plane): lambda_t = mu lambda_n d, lambda_n > 0,
+//!   w_n = 0 and the slip velocity w_t = -gamma d with gamma > 0 (maximum dissipation; the
+//!   direction must agree to 1e-9 relative);
+//! - open: lambda = 0 and w_n >= 0 (it does not close).
 //!
-//! The QP is strictly convex (R > 0), so a point satisfying its KKT conditions *is* its unique
-//! solution, for any lagged bound at least ||lambda_t|| / mu: it is the exact-Coulomb fixed
-//! point. A frictionless contact (mu = 0) sticks only in its normal row.
+//! Such a point satisfies the strictly convex QP's KKT conditions for that bound, so it *is* the
+//! QP's unique solution and a fixed point of the lagged-cone iteration. A wrong guess is
+//! corrected (stick -> slide when it leaves its cone, slide -> stick when the slip reverses,
+//! the slip direction updated, pushing -> open, closing -> stick) for a few attempts; then
+//! clarabel takes over. A frictionless contact (mu = 0) sticks only in its normal row.
 //!
 //! (N, r, mu, guess) => (lambda, accepted)
 
 use super::Contact;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::cholesky::llt;
+use faer::linalg::lu::partial_pivoting as lu;
 use faer::{MatMut, Par};
+
+/// The guessed state of one contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Guess {
+    /// No impulse.
+    Open,
+    /// No slip.
+    Stick,
+    /// Slipping; friction impulse along this unit direction (t1, t2 components).
+    Slide([f64; 2]),
+}
 
 /// Scratch for the fast path, reused from step to step.
 #[derive(Default)]
 pub(crate) struct FastPathScratch {
-    /// Per contact: true = sticking (in the active set).
-    pub active: Vec<bool>,
+    /// Per contact: the current guess.
+    pub guess: Vec<Guess>,
+    /// (row of N, equation) pairs: the unknowns' columns.
+    cols: Vec<(usize, Guess)>,
     rows: Vec<usize>,
-    k: Vec<f64>,
+    a: Vec<f64>,
     rhs: Vec<f64>,
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
     mem: Option<MemBuffer>,
     mem_dim: usize,
 }
@@ -36,8 +56,11 @@ pub(crate) struct FastPathResult {
     pub attempts: u32,
 }
 
-/// Tries up to `max_attempts` active-set guesses, starting from `scratch.active`. Writes the
-/// last attempt's impulses to `lambda` (3 per contact) whether accepted or not.
+/// Relative tolerance on the slip direction of a sliding contact.
+const DIRECTION_TOLERANCE: f64 = 1e-9;
+
+/// Tries up to `max_attempts` guesses, starting from `scratch.guess`. Writes the last attempt's
+/// impulses to `lambda` (3 per contact) whether accepted or not.
 pub(crate) fn solve(
     n_mat: &[f64],
     r: &[f64],
@@ -53,54 +76,59 @@ pub(crate) fn solve(
     let mut attempts = 0;
     while attempts < max_attempts {
         attempts += 1;
-        // Rows of the active set.
-        scratch.rows.clear();
-        for (i, c) in contacts.iter().enumerate() {
-            if scratch.active[i] {
-                scratch.rows.push(3 * i);
-                if c.friction > 0.0 {
-                    scratch.rows.push(3 * i + 1);
-                    scratch.rows.push(3 * i + 2);
-                }
-            }
-        }
         lambda.iter_mut().for_each(|l| *l = 0.0);
-        let d = scratch.rows.len();
-        if d > 0 && !solve_active(n_mat, r, dim, regularization, scratch, lambda) {
-            return FastPathResult {
-                accepted: false,
-                attempts,
-            };
+        if !solve_guess(n_mat, r, dim, contacts, regularization, scratch, lambda) {
+            break;
         }
-        // KKT check and the next guess.
+        // KKT check; every violation also corrects the guess for the next attempt.
         let mut ok = true;
-        let mut changed = false;
-        let mut cone_violated = false;
         for (i, c) in contacts.iter().enumerate() {
-            let ln = lambda[3 * i];
-            if scratch.active[i] {
-                if ln <= 0.0 {
-                    ok = false;
-                    scratch.active[i] = false;
-                    changed = true;
-                } else if c.friction > 0.0 {
-                    let lt = (lambda[3 * i + 1].powi(2) + lambda[3 * i + 2].powi(2)).sqrt();
-                    if lt >= c.friction * ln * (1.0 - 1e-12) {
+            let row = 3 * i;
+            let w = |k: usize| -> f64 {
+                let mut w = r[k] + regularization * n_mat[k * dim + k] * lambda[k];
+                for j in 0..dim {
+                    w += n_mat[j * dim + k] * lambda[j];
+                }
+                w
+            };
+            let ln = lambda[row];
+            match scratch.guess[i] {
+                Guess::Open => {
+                    if w(row) < -v_tol {
                         ok = false;
-                        cone_violated = true;
+                        scratch.guess[i] = Guess::Stick;
                     }
                 }
-            } else {
-                // w_n = (N lambda + r)_n over the active rows (lambda is zero elsewhere).
-                let row = 3 * i;
-                let mut w = r[row];
-                for &k in &scratch.rows {
-                    w += n_mat[k * dim + row] * lambda[k];
+                Guess::Stick => {
+                    if ln <= 0.0 {
+                        ok = false;
+                        scratch.guess[i] = Guess::Open;
+                    } else if c.friction > 0.0 {
+                        let (t1, t2) = (lambda[row + 1], lambda[row + 2]);
+                        let lt = (t1 * t1 + t2 * t2).sqrt();
+                        if lt >= c.friction * ln * (1.0 - 1e-12) {
+                            ok = false;
+                            scratch.guess[i] = Guess::Slide([t1 / lt, t2 / lt]);
+                        }
+                    }
                 }
-                if w < -v_tol {
-                    ok = false;
-                    scratch.active[i] = true;
-                    changed = true;
+                Guess::Slide(d) => {
+                    if ln <= 0.0 {
+                        ok = false;
+                        scratch.guess[i] = Guess::Open;
+                        continue;
+                    }
+                    let (w1, w2) = (w(row + 1), w(row + 2));
+                    let along = w1 * d[0] + w2 * d[1];
+                    let (p1, p2) = (w1 - along * d[0], w2 - along * d[1]);
+                    let speed = (w1 * w1 + w2 * w2).sqrt();
+                    if along >= -v_tol {
+                        ok = false;
+                        scratch.guess[i] = Guess::Stick;
+                    } else if (p1 * p1 + p2 * p2).sqrt() > DIRECTION_TOLERANCE * speed {
+                        ok = false;
+                        scratch.guess[i] = Guess::Slide([-w1 / speed, -w2 / speed]);
+                    }
                 }
             }
         }
@@ -110,10 +138,6 @@ pub(crate) fn solve(
                 attempts,
             };
         }
-        // Sliding cannot be fixed by a different sticking set: leave it to clarabel.
-        if cone_violated || !changed {
-            break;
-        }
     }
     FastPathResult {
         accepted: false,
@@ -121,53 +145,111 @@ pub(crate) fn solve(
     }
 }
 
-/// Solves (N + R)_AA lambda_A = -r_A by Cholesky (faer, in place, no allocation once the
-/// scratch has grown to the largest system seen). False if the factorisation fails.
-fn solve_active(
+/// Builds and solves the guess's linear system A x = -r_rows (faer LU, in place, no allocation
+/// once the scratch has grown), and writes lambda. False if the system is singular.
+fn solve_guess(
     n_mat: &[f64],
     r: &[f64],
     dim: usize,
+    contacts: &[Contact],
     regularization: f64,
-    scratch: &mut FastPathScratch,
+    s: &mut FastPathScratch,
     lambda: &mut [f64],
 ) -> bool {
-    let d = scratch.rows.len();
-    scratch.k.clear();
-    scratch.k.resize(d * d, 0.0);
-    scratch.rhs.clear();
-    for (cj, &j) in scratch.rows.iter().enumerate() {
-        for (ci, &i) in scratch.rows.iter().enumerate() {
-            scratch.k[cj * d + ci] = n_mat[j * dim + i];
+    // Unknowns (one column each) and equations (rows of N).
+    s.cols.clear();
+    s.rows.clear();
+    for (i, c) in contacts.iter().enumerate() {
+        let row = 3 * i;
+        match s.guess[i] {
+            Guess::Open => {}
+            Guess::Stick if c.friction > 0.0 => {
+                for k in 0..3 {
+                    s.cols.push((row + k, Guess::Stick));
+                    s.rows.push(row + k);
+                }
+            }
+            Guess::Stick => {
+                s.cols.push((row, Guess::Stick));
+                s.rows.push(row);
+            }
+            Guess::Slide(d) => {
+                s.cols.push((row, Guess::Slide(d)));
+                s.rows.push(row);
+            }
         }
-        scratch.k[cj * d + cj] += regularization * n_mat[j * dim + j];
-        scratch.rhs.push(-r[j]);
     }
-    if scratch.mem.is_none() || scratch.mem_dim < d {
-        let req = llt::factor::cholesky_in_place_scratch::<f64>(d, Par::Seq, Default::default())
-            .or(llt::solve::solve_in_place_scratch::<f64>(d, 1, Par::Seq));
-        scratch.mem = Some(MemBuffer::new(req));
-        scratch.mem_dim = d;
+    let d = s.rows.len();
+    if d == 0 {
+        return true;
     }
-    let Some(mem) = scratch.mem.as_mut() else {
+    // A[e, u] = (N + R)[row_e, col_u], a sliding unknown lambda_n carrying mu d along t1, t2.
+    s.a.clear();
+    s.a.resize(d * d, 0.0);
+    s.rhs.clear();
+    let entry = |k: usize, j: usize| {
+        n_mat[j * dim + k]
+            + if j == k {
+                regularization * n_mat[k * dim + k]
+            } else {
+                0.0
+            }
+    };
+    for (u, &(col, kind)) in s.cols.iter().enumerate() {
+        for (e, &row) in s.rows.iter().enumerate() {
+            s.a[u * d + e] = match kind {
+                Guess::Slide(dir) => {
+                    let mu = contacts[col / 3].friction;
+                    entry(row, col)
+                        + mu * (dir[0] * entry(row, col + 1) + dir[1] * entry(row, col + 2))
+                }
+                _ => entry(row, col),
+            };
+        }
+    }
+    for &row in &s.rows {
+        s.rhs.push(-r[row]);
+    }
+    if s.mem.is_none() || s.mem_dim < d {
+        let req =
+            lu::factor::lu_in_place_scratch::<usize, f64>(d, d, Par::Seq, Default::default()).or(
+                lu::solve::solve_in_place_scratch::<usize, f64>(d, 1, Par::Seq),
+            );
+        s.mem = Some(MemBuffer::new(req));
+        s.mem_dim = d;
+    }
+    s.perm.clear();
+    s.perm.resize(d, 0);
+    s.perm_inv.clear();
+    s.perm_inv.resize(d, 0);
+    let Some(mem) = s.mem.as_mut() else {
         return false;
     };
     let stack = MemStack::new(mem);
-    let mut kmat = MatMut::from_column_major_slice_mut(&mut scratch.k[..], d, d);
-    if llt::factor::cholesky_in_place(
-        kmat.as_mut(),
-        Default::default(),
+    let mut a = MatMut::from_column_major_slice_mut(&mut s.a[..], d, d);
+    let (_, perm) = lu::factor::lu_in_place(
+        a.as_mut(),
+        &mut s.perm,
+        &mut s.perm_inv,
         Par::Seq,
         stack,
         Default::default(),
-    )
-    .is_err()
-    {
+    );
+    let diag_ok =
+        (0..d).all(|k| a[(k, k)].abs() > 1e-14 * (1.0 + a[(k, k)].abs()) && a[(k, k)].is_finite());
+    if !diag_ok {
         return false;
     }
-    let rhs = MatMut::from_column_major_slice_mut(&mut scratch.rhs[..], d, 1);
-    llt::solve::solve_in_place(kmat.as_ref(), rhs, Par::Seq, stack);
-    for (c, &i) in scratch.rows.iter().enumerate() {
-        lambda[i] = scratch.rhs[c];
+    let rhs = MatMut::from_column_major_slice_mut(&mut s.rhs[..], d, 1);
+    lu::solve::solve_in_place(a.as_ref(), a.as_ref(), perm, rhs, Par::Seq, stack);
+    for (u, &(col, kind)) in s.cols.iter().enumerate() {
+        let x = s.rhs[u];
+        lambda[col] = x;
+        if let Guess::Slide(dir) = kind {
+            let mu = contacts[col / 3].friction;
+            lambda[col + 1] = mu * x * dir[0];
+            lambda[col + 2] = mu * x * dir[1];
+        }
     }
     lambda.iter().all(|l| l.is_finite())
 }

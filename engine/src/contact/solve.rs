@@ -7,7 +7,7 @@
 //!    previous step's normal impulses (or the fast path's estimate for new contacts).
 
 use super::conic::{ConicResult, ConicSolver};
-use super::fast_path::{self, FastPathScratch};
+use super::fast_path::{self, FastPathScratch, Guess};
 use super::{Contact, ContactParams, QpStatus, SolvePath, SolveStats};
 use crate::state::ContactMemory;
 
@@ -85,14 +85,27 @@ pub(crate) fn solve(
             .find(|mem| mem.feature == c.feature)
             .map(|mem| mem.impulse)
     }));
-    scratch.fast.active.clear();
-    scratch
-        .fast
-        .active
-        .extend(scratch.warm.iter().zip(0..m).map(|(w, i)| match w {
-            Some(l) => l[0] > 0.0,
-            None => r[3 * i] < 0.0,
-        }));
+    scratch.fast.guess.clear();
+    scratch.fast.guess.extend(
+        scratch
+            .warm
+            .iter()
+            .zip(contacts)
+            .enumerate()
+            .map(|(i, (w, c))| match w {
+                Some(l) if l[0] > 0.0 => {
+                    let lt = (l[1] * l[1] + l[2] * l[2]).sqrt();
+                    if c.friction > 0.0 && lt >= c.friction * l[0] * (1.0 - 1e-6) {
+                        Guess::Slide([l[1] / lt, l[2] / lt])
+                    } else {
+                        Guess::Stick
+                    }
+                }
+                Some(_) => Guess::Open,
+                None if r[3 * i] < 0.0 => Guess::Stick,
+                None => Guess::Open,
+            }),
+    );
     let mut fast_tried = false;
     if params.fast_path {
         let res = fast_path::solve(
@@ -100,7 +113,7 @@ pub(crate) fn solve(
             r,
             contacts,
             params.regularization,
-            3,
+            6,
             &mut scratch.fast,
             lambda,
         );
