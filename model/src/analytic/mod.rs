@@ -1,0 +1,1 @@
+//! The report's analytical model. (Being written.)

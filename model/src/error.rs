@@ -1,0 +1,78 @@
+//! Errors of the model crate: invalid configuration or design (naming the field, its value and
+//! the allowed range), and failures of a rollout.
+
+use thiserror::Error;
+
+/// Everything that can go wrong building or running the robot.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ModelError {
+    /// A field is outside its allowed range (or not finite).
+    #[error("{field} = {value} is out of range: allowed {allowed}")]
+    OutOfRange {
+        /// Dotted field name, e.g. `ground.friction`.
+        field: String,
+        /// The value given, printed.
+        value: String,
+        /// The allowed range with its unit, e.g. `[0, inf)`.
+        allowed: String,
+    },
+    /// The design is inconsistent (e.g. the ellipse leaves the space inside the frame).
+    #[error("inconsistent design: {0}")]
+    Inconsistent(String),
+    /// A configuration file or override could not be read.
+    #[error("{0}")]
+    Config(String),
+    /// The engine rejected the scene.
+    #[error("engine: {0}")]
+    Engine(#[from] polyroll_engine::BuildError),
+    /// The engine failed during a rollout.
+    #[error("rollout: {0}")]
+    Step(#[from] polyroll_engine::StepError),
+}
+
+impl ModelError {
+    /// An out-of-range error for a numeric field.
+    pub fn range(
+        field: impl Into<String>,
+        value: impl ToString,
+        allowed: impl Into<String>,
+    ) -> Self {
+        Self::OutOfRange {
+            field: field.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+/// Checks that `value` is finite and in `[lo, hi]` (either bound may be infinite).
+pub fn check_range(
+    field: &str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+    unit: &str,
+) -> Result<f64, ModelError> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(value)
+    } else {
+        Err(ModelError::range(
+            field,
+            value,
+            format!("[{lo}, {hi}] {unit}").trim_end().to_string(),
+        ))
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub fn check_positive(field: &str, value: f64, unit: &str) -> Result<f64, ModelError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ModelError::range(
+            field,
+            value,
+            format!("(0, inf) {unit}").trim_end().to_string(),
+        ))
+    }
+}

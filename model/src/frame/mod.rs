@@ -1,0 +1,1 @@
+//! Frames: geometry from exact vertex sets and mass models. (Being written.)

@@ -1,0 +1,7 @@
+//! One file per subcommand: its arguments (clap) and a `run` that calls the libraries and
+//! prints or writes the results. Errors bubble up as `anyhow::Error`; `main` prints them as one
+//! line and exits with status 2.
+
+pub mod analyze;
+pub mod demo;
+pub mod geometry;

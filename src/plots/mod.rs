@@ -1,0 +1,1 @@
+//! SVG plots (plotters): one function per figure, each returning the SVG text.
