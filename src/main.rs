@@ -23,6 +23,10 @@ enum Command {
     Geometry(commands::geometry::GeometryArgs),
     /// The report's analytical model (MATLAB listings): moments, friction needed, checks.
     Analyze(commands::analyze::AnalyzeArgs),
+    /// Simulate a design in the engine: Euler-free metrics, trajectory.
+    Simulate(commands::simulate::SimulateArgs),
+    /// List the built-in presets.
+    Presets(commands::presets::PresetsArgs),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +35,8 @@ fn main() -> ExitCode {
         Command::Demo(a) => commands::demo::run(a),
         Command::Geometry(a) => commands::geometry::run(a),
         Command::Analyze(a) => commands::analyze::run(a),
+        Command::Simulate(a) => commands::simulate::run(a),
+        Command::Presets(a) => commands::presets::run(a),
     };
     match result {
         Ok(code) => code,

@@ -20,8 +20,18 @@
 //! | mu | ground friction coefficient | - |
 
 pub mod analytic;
+pub mod config;
+pub mod drive;
 pub mod error;
 pub mod frame;
+pub mod metrics;
+pub mod presets;
+pub mod robot;
+pub mod rollout;
+pub mod suspension;
 
+pub use config::Config;
 pub use error::ModelError;
+pub use metrics::Summary;
 pub use polyroll_engine as engine;
+pub use robot::Robot;

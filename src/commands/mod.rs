@@ -5,3 +5,6 @@
 pub mod analyze;
 pub mod demo;
 pub mod geometry;
+pub mod presets;
+pub mod simulate;
+pub mod source;

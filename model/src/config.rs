@@ -1,0 +1,523 @@
+//! Configuration: the TOML file a researcher writes (or a built-in preset), every field with a
+//! unit, a default and a validated range. Loading is strict: an unknown key, a missing required
+//! key, an out-of-range value or an inconsistent design is an error that names the field, its
+//! value and the allowed range. `--set a.b=value` overrides apply before validation.
+
+use crate::error::{ModelError, check_positive, check_range};
+use serde::{Deserialize, Serialize};
+
+/// A whole configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// The frame.
+    pub frame: FrameConfig,
+    /// The ground.
+    #[serde(default)]
+    pub ground: GroundConfig,
+    /// The moving mass; absent for a passive frame.
+    #[serde(default)]
+    pub mass: Option<MassConfig>,
+    /// The drive of the moving mass; absent for a passive frame.
+    #[serde(default)]
+    pub drive: Option<DriveConfig>,
+    /// Simulation settings.
+    #[serde(default)]
+    pub sim: SimConfig,
+}
+
+/// `[frame]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrameConfig {
+    /// "prism" | "tetrahedron" | "cube" | "octahedron" | "dodecahedron" | "icosahedron".
+    pub shape: String,
+    /// Polygon sides n of a prism, 3..=64 (prisms only).
+    #[serde(default)]
+    pub sides: Option<usize>,
+    /// Edge length l, in m, (0, 10].
+    pub edge_length: f64,
+    /// Extrusion length of a prism along y, in m, (0, 100] (prisms only).
+    #[serde(default)]
+    pub length: Option<f64>,
+    /// Frame mass m_f: a number in kg, (0, 1000], or "report_law" for the C++ listing's
+    /// m_f = n (0.037 + 0.368 l).
+    pub mass: MassValue,
+    /// "solid" | "shell" | "rods" | [Ixx, Iyy, Izz] (kg m^2, principal, body frame).
+    #[serde(default = "default_inertia")]
+    pub inertia: InertiaValue,
+}
+
+fn default_inertia() -> InertiaValue {
+    InertiaValue::Model("solid".into())
+}
+
+/// A frame mass: kilograms or a named law.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum MassValue {
+    /// In kg.
+    Kg(f64),
+    /// "report_law".
+    Law(String),
+}
+
+/// An inertia model or explicit principal moments.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum InertiaValue {
+    /// "solid" | "shell" | "rods".
+    Model(String),
+    /// Principal moments [Ixx, Iyy, Izz], kg m^2.
+    Principal([f64; 3]),
+}
+
+/// `[ground]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundConfig {
+    /// Coulomb friction coefficient mu, [0, 10]; default 0.7.
+    #[serde(default = "default_friction")]
+    pub friction: f64,
+    /// Slope, in degrees, [-60, 60], downhill toward +x; default 0.
+    #[serde(default)]
+    pub slope_deg: f64,
+}
+
+fn default_friction() -> f64 {
+    0.7
+}
+
+impl Default for GroundConfig {
+    fn default() -> Self {
+        Self {
+            friction: default_friction(),
+            slope_deg: 0.0,
+        }
+    }
+}
+
+/// `[mass]`: the moving mass and its suspension.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassConfig {
+    /// Moving mass m_m, in kg, (0, 1000].
+    pub mass: f64,
+    /// Radius r_m of the moving mass, in m, (0, r_i).
+    pub radius: f64,
+    /// Suspension stiffness k, in N/m, (0, 1e6]; default m_m w^2 (Eq. 4).
+    #[serde(default)]
+    pub stiffness: Option<f64>,
+    /// Suspension damping c, in N s/m, [0, 1e4]; default 0.
+    #[serde(default)]
+    pub damping: f64,
+    /// "seed" (the C++ listing) | "body" (rest point in frame coordinates) | "strings".
+    #[serde(default = "default_suspension")]
+    pub suspension: String,
+    /// The C++ listing's quirks, for `seed` (each defaults to what the listing does).
+    #[serde(default)]
+    pub quirks: SeedQuirks,
+    /// The prototype's strings, for `strings`.
+    #[serde(default)]
+    pub strings: Option<StringsConfig>,
+}
+
+fn default_suspension() -> String {
+    "seed".into()
+}
+
+/// Switches for each quirk of the report's C++ listing (default: as the listing does it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeedQuirks {
+    /// The listing adds the sag m_m g / k to the space left for the ellipse
+    /// (`reduced_ri = ri - rm - |offset| - mm*g[2]/k` with g[2] < 0) instead of subtracting it.
+    #[serde(default = "yes")]
+    pub sag_added: bool,
+    /// The listing's torque on the frame uses only the fixed offset as arm, not the moving part
+    /// of the rest point (`springTorque = offset x F`).
+    #[serde(default = "yes")]
+    pub torque_arm_without_ellipse: bool,
+    /// The rest point's offset is fixed in WORLD orientation (does not turn with the frame).
+    #[serde(default = "yes")]
+    pub world_fixed_rest_point: bool,
+    /// The listing's second relative offset gene moves the rest point along the prism axis (y),
+    /// not vertically (`offset[1]` with y the extrusion axis).
+    #[serde(default = "yes")]
+    pub offset_gene_along_axis: bool,
+    /// The listing's fitness uses 1 where the report's Eq. 12 has l.
+    #[serde(default = "yes")]
+    pub unit_length_in_fitness: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for SeedQuirks {
+    fn default() -> Self {
+        Self {
+            sag_added: true,
+            torque_arm_without_ellipse: true,
+            world_fixed_rest_point: true,
+            offset_gene_along_axis: true,
+            unit_length_in_fitness: true,
+        }
+    }
+}
+
+impl SeedQuirks {
+    /// Every quirk switched off: the physically consistent model.
+    pub fn none() -> Self {
+        Self {
+            sag_added: false,
+            torque_arm_without_ellipse: false,
+            world_fixed_rest_point: false,
+            offset_gene_along_axis: false,
+            unit_length_in_fitness: false,
+        }
+    }
+}
+
+/// `[mass.strings]`: springs in series with servo-driven strings (the prototype).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StringsConfig {
+    /// Where the springs attach: "vertices" (every frame vertex, the icosahedron) or
+    /// "alternate_sides" (the midpoints of every second side of a prism, the octagon's 4).
+    #[serde(default = "default_anchors")]
+    pub anchors: String,
+    /// Stiffness of each spring, in N/m, (0, 1e5]. The prototype's 0.7 lb/in = 122.6 N/m.
+    pub spring_stiffness: f64,
+    /// Rest length of each spring, in m, [0, 1].
+    #[serde(default)]
+    pub spring_rest_length: f64,
+    /// Distance from the mass centre to each string's exit point, in m, [0, r_m].
+    #[serde(default)]
+    pub exit_radius: f64,
+    /// Tension of every string at the rest point, in N, [0, 1e3].
+    #[serde(default = "default_pretension")]
+    pub pretension: f64,
+}
+
+fn default_anchors() -> String {
+    "vertices".into()
+}
+
+fn default_pretension() -> f64 {
+    5.0
+}
+
+/// `[drive]`: the ellipse of Eq. 2.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveConfig {
+    /// Angular frequency w, in rad/s, (0, 1000].
+    pub omega: f64,
+    /// Radius r1: m if `encoding` = "absolute", else relative (see `encoding`).
+    pub r1: f64,
+    /// Radius r2, likewise.
+    #[serde(default)]
+    pub r2: f64,
+    /// Ellipse angle phi, in rad, [-2 pi, 2 pi].
+    #[serde(default)]
+    pub phi: f64,
+    /// Ellipse centre p0 = [x, z] relative to the frame centroid: m if absolute, else relative.
+    #[serde(default)]
+    pub offset: [f64; 2],
+    /// Offset along the prism axis (y), for the C++ encoding's second gene; m if absolute.
+    #[serde(default)]
+    pub offset_axial: f64,
+    /// Heading of the ellipse's horizontal part: rotation about z, in rad, [-2 pi, 2 pi]
+    /// (0 = in the x-z plane; the manual icosahedron listing uses pi / 6).
+    #[serde(default)]
+    pub heading: f64,
+    /// Starting angle theta0 around the ellipse, in rad; default 3 pi / 2 (the C++ listing).
+    #[serde(default = "default_theta0")]
+    pub theta0: f64,
+    /// Time the drive starts, in s, [0, 1e4]; default 1 s (the C++ listing).
+    #[serde(default = "default_start")]
+    pub start_time: f64,
+    /// "absolute" (m); "relative" (Eq. 5-6: p0 = p0_rel (r_i - r_m - g/w^2),
+    /// r = r_rel (r_i - r_m - |p0|)); "report_cpp" (the C++ listing: offset = rel * r_i,
+    /// r = rel * max(0, r_i - r_m - |offset| -/+ m_m g / k)).
+    #[serde(default = "default_encoding")]
+    pub encoding: String,
+}
+
+fn default_theta0() -> f64 {
+    1.5 * std::f64::consts::PI
+}
+fn default_start() -> f64 {
+    1.0
+}
+fn default_encoding() -> String {
+    "absolute".into()
+}
+
+/// `[sim]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimConfig {
+    /// Time step h, in s, [1e-5, 0.05]; default 1e-3.
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// Simulated duration, in s, (0, 1e5]; default 10.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// Initial velocity of the frame, [x, y, z] m/s, world frame.
+    #[serde(default)]
+    pub initial_velocity: [f64; 3],
+    /// Initial angular velocity of the frame, [x, y, z] rad/s, world frame.
+    #[serde(default)]
+    pub initial_angular_velocity: [f64; 3],
+    /// Sample rate of the written trajectory, in Hz, (0, 1e5]; default 100.
+    #[serde(default = "default_rate")]
+    pub sample_rate: f64,
+}
+
+fn default_dt() -> f64 {
+    1e-3
+}
+fn default_duration() -> f64 {
+    10.0
+}
+fn default_rate() -> f64 {
+    100.0
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            dt: default_dt(),
+            duration: default_duration(),
+            initial_velocity: [0.0; 3],
+            initial_angular_velocity: [0.0; 3],
+            sample_rate: default_rate(),
+        }
+    }
+}
+
+/// Parses TOML text, applies `key.path=value` overrides, and validates the ranges that do not
+/// need the frame's geometry (those are checked when the robot is built).
+pub fn from_toml_str(text: &str, overrides: &[String]) -> Result<Config, ModelError> {
+    let mut table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| ModelError::Config(format!("TOML: {}", e.message())))?;
+    for o in overrides {
+        apply_override(&mut table, o)?;
+    }
+    let config: Config = Config::deserialize(toml::Value::Table(table))
+        .map_err(|e| ModelError::Config(e.message().to_string()))?;
+    config.validate()?;
+    Ok(config)
+}
+
+/// Applies one `a.b.c=value` override; `value` is read as a TOML value (number, bool, array,
+/// quoted string) or, failing that, as a bare string.
+pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), ModelError> {
+    let (path, raw) = assignment.split_once('=').ok_or_else(|| {
+        ModelError::Config(format!("--set {assignment:?}: expected key.path=value"))
+    })?;
+    let value: toml::Value = match format!("v = {raw}").parse::<toml::Table>() {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or(toml::Value::String(raw.to_string())),
+        Err(_) => toml::Value::String(raw.trim().to_string()),
+    };
+    let keys: Vec<&str> = path.trim().split('.').collect();
+    let mut node = table;
+    for k in &keys[..keys.len() - 1] {
+        let entry = node
+            .entry(k.to_string())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        node = entry
+            .as_table_mut()
+            .ok_or_else(|| ModelError::Config(format!("--set {path}: `{k}` is not a section")))?;
+    }
+    node.insert(keys[keys.len() - 1].to_string(), value);
+    Ok(())
+}
+
+impl Config {
+    /// Range checks of every scalar (geometry-dependent consistency is checked at build time).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let f = &self.frame;
+        const SHAPES: [&str; 6] = [
+            "prism",
+            "tetrahedron",
+            "cube",
+            "octahedron",
+            "dodecahedron",
+            "icosahedron",
+        ];
+        if !SHAPES.contains(&f.shape.as_str()) {
+            return Err(ModelError::range(
+                "frame.shape",
+                &f.shape,
+                SHAPES.join(" | "),
+            ));
+        }
+        if f.shape == "prism" {
+            let n = f
+                .sides
+                .ok_or_else(|| ModelError::Config("frame.sides is required for a prism".into()))?;
+            if !(3..=64).contains(&n) {
+                return Err(ModelError::range("frame.sides", n, "[3, 64]"));
+            }
+            let len = f
+                .length
+                .ok_or_else(|| ModelError::Config("frame.length is required for a prism".into()))?;
+            check_range("frame.length", len, 1e-6, 100.0, "m")?;
+        } else if f.sides.is_some() || f.length.is_some() {
+            return Err(ModelError::Config(format!(
+                "frame.sides and frame.length apply to prisms only, not to a {}",
+                f.shape
+            )));
+        }
+        check_range("frame.edge_length", f.edge_length, 1e-6, 10.0, "m")?;
+        match &f.mass {
+            MassValue::Kg(m) => {
+                check_range("frame.mass", *m, 1e-9, 1000.0, "kg")?;
+            }
+            MassValue::Law(s) if s == "report_law" => {}
+            MassValue::Law(s) => {
+                return Err(ModelError::range(
+                    "frame.mass",
+                    s,
+                    "(0, 1000] kg or \"report_law\"",
+                ));
+            }
+        }
+        match &f.inertia {
+            InertiaValue::Model(s) if ["solid", "shell", "rods"].contains(&s.as_str()) => {}
+            InertiaValue::Model(s) => {
+                return Err(ModelError::range(
+                    "frame.inertia",
+                    s,
+                    "\"solid\" | \"shell\" | \"rods\" | [Ixx, Iyy, Izz]",
+                ));
+            }
+            InertiaValue::Principal(p) => {
+                for (i, v) in p.iter().enumerate() {
+                    check_positive(&format!("frame.inertia[{i}]"), *v, "kg m^2")?;
+                }
+            }
+        }
+        check_range("ground.friction", self.ground.friction, 0.0, 10.0, "")?;
+        check_range(
+            "ground.slope_deg",
+            self.ground.slope_deg,
+            -60.0,
+            60.0,
+            "deg",
+        )?;
+        if let Some(m) = &self.mass {
+            check_range("mass.mass", m.mass, 1e-9, 1000.0, "kg")?;
+            check_positive("mass.radius", m.radius, "m")?;
+            if let Some(k) = m.stiffness {
+                if !(k.is_finite() && k > 0.0 && k <= 1e6) {
+                    return Err(ModelError::range("mass.stiffness", k, "(0, 1e6] N/m"));
+                }
+            }
+            check_range("mass.damping", m.damping, 0.0, 1e4, "N s/m")?;
+            if !["seed", "body", "strings"].contains(&m.suspension.as_str()) {
+                return Err(ModelError::range(
+                    "mass.suspension",
+                    &m.suspension,
+                    "\"seed\" | \"body\" | \"strings\"",
+                ));
+            }
+            if m.suspension == "strings" {
+                let s = m.strings.as_ref().ok_or_else(|| {
+                    ModelError::Config(
+                        "mass.strings is required for suspension = \"strings\"".into(),
+                    )
+                })?;
+                if !["vertices", "alternate_sides"].contains(&s.anchors.as_str()) {
+                    return Err(ModelError::range(
+                        "mass.strings.anchors",
+                        &s.anchors,
+                        "\"vertices\" | \"alternate_sides\"",
+                    ));
+                }
+                check_range(
+                    "mass.strings.spring_stiffness",
+                    s.spring_stiffness,
+                    1e-9,
+                    1e5,
+                    "N/m",
+                )?;
+                check_range(
+                    "mass.strings.spring_rest_length",
+                    s.spring_rest_length,
+                    0.0,
+                    1.0,
+                    "m",
+                )?;
+                check_range(
+                    "mass.strings.exit_radius",
+                    s.exit_radius,
+                    0.0,
+                    m.radius,
+                    "m",
+                )?;
+                check_range("mass.strings.pretension", s.pretension, 0.0, 1e3, "N")?;
+            }
+            if self.drive.is_none() {
+                return Err(ModelError::Config(
+                    "a [mass] needs a [drive] (omit both for a passive frame)".into(),
+                ));
+            }
+        }
+        if let Some(d) = &self.drive {
+            if self.mass.is_none() {
+                return Err(ModelError::Config("a [drive] needs a [mass]".into()));
+            }
+            check_range("drive.omega", d.omega, 1e-9, 1000.0, "rad/s")?;
+            for (name, v) in [
+                ("drive.r1", d.r1),
+                ("drive.r2", d.r2),
+                ("drive.offset[0]", d.offset[0]),
+                ("drive.offset[1]", d.offset[1]),
+                ("drive.offset_axial", d.offset_axial),
+            ] {
+                check_range(name, v, -10.0, 10.0, "")?;
+            }
+            let tau = 2.0 * std::f64::consts::PI;
+            check_range("drive.phi", d.phi, -tau, tau, "rad")?;
+            check_range("drive.theta0", d.theta0, -tau, tau, "rad")?;
+            check_range("drive.heading", d.heading, -tau, tau, "rad")?;
+            check_range("drive.start_time", d.start_time, 0.0, 1e4, "s")?;
+            if !["absolute", "relative", "report_cpp"].contains(&d.encoding.as_str()) {
+                return Err(ModelError::range(
+                    "drive.encoding",
+                    &d.encoding,
+                    "\"absolute\" | \"relative\" | \"report_cpp\"",
+                ));
+            }
+        }
+        let s = &self.sim;
+        check_range("sim.dt", s.dt, 1e-5, 0.05, "s")?;
+        check_range("sim.duration", s.duration, 1e-9, 1e5, "s")?;
+        for (i, v) in s.initial_velocity.iter().enumerate() {
+            check_range(&format!("sim.initial_velocity[{i}]"), *v, -1e3, 1e3, "m/s")?;
+        }
+        for (i, v) in s.initial_angular_velocity.iter().enumerate() {
+            check_range(
+                &format!("sim.initial_angular_velocity[{i}]"),
+                *v,
+                -1e3,
+                1e3,
+                "rad/s",
+            )?;
+        }
+        check_range("sim.sample_rate", s.sample_rate, 1e-9, 1e5, "Hz")?;
+        Ok(())
+    }
+
+    /// The configuration as TOML text (loadable again).
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).unwrap_or_default()
+    }
+}

@@ -1,0 +1,82 @@
+//! `polyroll simulate`: one rollout, its summary and trajectory.
+
+use super::source::ConfigSource;
+use anyhow::Context;
+use clap::Args;
+use polyroll_model::{Robot, rollout};
+use std::process::ExitCode;
+
+/// Arguments of `polyroll simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub source: ConfigSource,
+    /// Time step h, in s (overrides sim.dt).
+    #[arg(long, value_name = "S")]
+    pub dt: Option<f64>,
+    /// Simulated duration, in s (overrides sim.duration).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// Print the summary as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Write trajectory.csv and summary.json to this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+}
+
+/// Runs the command.
+pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
+    let mut source = args.source.clone();
+    if let Some(dt) = args.dt {
+        source.overrides.push(format!("sim.dt={dt}"));
+    }
+    if let Some(d) = args.duration {
+        source.overrides.push(format!("sim.duration={d}"));
+    }
+    let config = source.load()?;
+    let robot = Robot::build(&config)?;
+    let result = rollout::run(&robot, args.out.is_some())?;
+    let s = &result.summary;
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        std::fs::write(
+            dir.join("trajectory.csv"),
+            rollout::trajectory_csv(&result.trajectory),
+        )?;
+        std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(s)?)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(s)?);
+    } else {
+        println!(
+            "{} s at h = {} s ({} steps, {:.2} s wall)",
+            s.duration_s, s.dt, s.steps, s.wall_time_s
+        );
+        println!(
+            "  displacement [{:+.3}, {:+.3}, {:+.3}] m, roll {:+.2} rad, rotation {:.2} rad",
+            s.displacement_m[0],
+            s.displacement_m[1],
+            s.displacement_m[2],
+            s.roll_angle_rad,
+            s.rotation_angle_rad
+        );
+        println!(
+            "  faces net {:+}, face changes {}, slip ratio {:.2}",
+            s.faces_net, s.face_changes, s.slip_ratio
+        );
+        println!(
+            "  airborne {:.2} s, hops {} ({} above 1 cm), max clearance {:.4} m",
+            s.airborne_time_s, s.hops, s.hops_above_1cm, s.max_clearance_m
+        );
+        println!(
+            "  mass excursion {:.4} m, contained {}, max spring force {:.1} N",
+            s.max_mass_excursion_m, s.mass_contained, s.max_spring_force_n
+        );
+        println!(
+            "  fitness: report Eq. 12 {:.4} (exact angle {:.4}), polyroll {:.3}",
+            s.fitness_seed_eq12, s.fitness_seed_eq12_exact_angle, s.fitness
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

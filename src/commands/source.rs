@@ -1,0 +1,36 @@
+//! Where a command's configuration comes from: `--config FILE` or `--preset NAME`, then
+//! `--set key.path=value` overrides.
+
+use anyhow::Context;
+use clap::Args;
+use polyroll_model::Config;
+
+/// The configuration options shared by every command that simulates or analyses a design.
+#[derive(Debug, Args, Clone)]
+pub struct ConfigSource {
+    /// A TOML configuration file (see the README's configuration reference).
+    #[arg(long, value_name = "FILE", conflicts_with = "preset")]
+    pub config: Option<std::path::PathBuf>,
+    /// A built-in preset (`polyroll presets` lists them).
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
+    /// Override a field, e.g. `--set ground.friction=0.5 --set sim.dt=0.001` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+impl ConfigSource {
+    /// Loads and validates the configuration.
+    pub fn load(&self) -> anyhow::Result<Config> {
+        match (&self.config, &self.preset) {
+            (Some(path), _) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("reading {}", path.display()))?;
+                polyroll_model::config::from_toml_str(&text, &self.overrides)
+                    .with_context(|| format!("{}", path.display()))
+            }
+            (None, Some(name)) => Ok(polyroll_model::presets::preset(name, &self.overrides)?),
+            (None, None) => anyhow::bail!("give --config FILE or --preset NAME"),
+        }
+    }
+}
