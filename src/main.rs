@@ -27,6 +27,12 @@ enum Command {
     Simulate(commands::simulate::SimulateArgs),
     /// List the built-in presets.
     Presets(commands::presets::PresetsArgs),
+    /// Validate the engine against closed forms (tip limits, incline, rolling, energy).
+    Validate(commands::validate::ValidateArgs),
+    /// Optimize a design or gait (GA, CMA-ES, Nelder-Mead).
+    Optimize(commands::optimize::OptimizeArgs),
+    /// AX-12+ servo schedules for the prototype (CSV, RoboPlus .mtn, SYNC_WRITE packets).
+    Schedule(commands::schedule::ScheduleArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +43,9 @@ fn main() -> ExitCode {
         Command::Analyze(a) => commands::analyze::run(a),
         Command::Simulate(a) => commands::simulate::run(a),
         Command::Presets(a) => commands::presets::run(a),
+        Command::Validate(a) => commands::validate::run(a),
+        Command::Optimize(a) => commands::optimize::run(a),
+        Command::Schedule(a) => commands::schedule::run(a),
     };
     match result {
         Ok(code) => code,

@@ -5,6 +5,9 @@
 pub mod analyze;
 pub mod demo;
 pub mod geometry;
+pub mod optimize;
 pub mod presets;
+pub mod schedule;
 pub mod simulate;
 pub mod source;
+pub mod validate;
