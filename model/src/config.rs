@@ -232,6 +232,13 @@ pub struct DriveConfig {
     /// (0 = in the x-z plane; the manual icosahedron listing uses pi / 6).
     #[serde(default)]
     pub heading: f64,
+    /// What the drive's coordinates turn with (suspensions `body` and `strings`): "frame" (the
+    /// frame's own axes, default) or "face" (the frame's axes turned face by face so that the
+    /// drive keeps its orientation to the face the frame rests on: a controller with a face
+    /// sensor, as the report's Future Work proposes) or "heading" (upright, turned toward the
+    /// bottom face's edge most nearly along +x: a face sensor and a compass).
+    #[serde(default = "default_reference")]
+    pub reference: String,
     /// Starting angle theta0 around the ellipse, in rad; default 3 pi / 2 (the C++ listing).
     #[serde(default = "default_theta0")]
     pub theta0: f64,
@@ -245,6 +252,9 @@ pub struct DriveConfig {
     pub encoding: String,
 }
 
+fn default_reference() -> String {
+    "frame".into()
+}
 fn default_theta0() -> f64 {
     1.5 * std::f64::consts::PI
 }
@@ -489,6 +499,13 @@ impl Config {
             check_range("drive.theta0", d.theta0, -tau, tau, "rad")?;
             check_range("drive.heading", d.heading, -tau, tau, "rad")?;
             check_range("drive.start_time", d.start_time, 0.0, 1e4, "s")?;
+            if !["frame", "face", "heading"].contains(&d.reference.as_str()) {
+                return Err(ModelError::range(
+                    "drive.reference",
+                    &d.reference,
+                    "\"frame\" | \"face\" | \"heading\"",
+                ));
+            }
             if !["absolute", "relative", "report_cpp"].contains(&d.encoding.as_str()) {
                 return Err(ModelError::range(
                     "drive.encoding",

@@ -4,7 +4,7 @@ use crate::config::{Config, from_toml_str};
 use crate::error::ModelError;
 
 /// (name, one-line description, TOML text) of every preset.
-pub const PRESETS: [(&str, &str, &str); 4] = [
+pub const PRESETS: [(&str, &str, &str); 6] = [
     (
         "seed-octagon-table4",
         "the report's fittest octagon (Table 4) as its C++ listing decodes it",
@@ -24,6 +24,16 @@ pub const PRESETS: [(&str, &str, &str); 4] = [
         "prototype-icosahedron",
         "the report's prototype: 12 strings with 0.7 lb/in springs, 12 AX-12+ servos",
         include_str!("../presets/prototype-icosahedron.toml"),
+    ),
+    (
+        "octagon-rolling",
+        "an octagon gait that rolls forward (face-referenced drive)",
+        include_str!("../presets/octagon-rolling.toml"),
+    ),
+    (
+        "icosahedron-rolling",
+        "an icosahedron gait that rolls along +x (heading-referenced drive)",
+        include_str!("../presets/icosahedron-rolling.toml"),
     ),
 ];
 

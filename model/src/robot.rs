@@ -5,7 +5,7 @@ use crate::config::{Config, DriveConfig, InertiaValue, MassValue};
 use crate::drive::Ellipse;
 use crate::error::ModelError;
 use crate::frame::{FrameGeometry, FrameInertia, FrameShape, report_frame_mass};
-use crate::suspension::{Drive, Suspension};
+use crate::suspension::{Drive, FaceReference, Suspension};
 use glam::{DQuat, DVec3};
 use polyroll_engine::{
     Body, BodyId, BodyState, Model, ModelBuilder, STANDARD_GRAVITY, Shape, State,
@@ -210,15 +210,32 @@ impl Robot {
                         rest_length: s.spring_rest_length,
                         pretension: s.pretension,
                         damping: m.damping,
+                        schedule: None,
                     }
                 }
             };
+            let face_reference = (d.reference != "frame").then(|| {
+                let poly = geometry.polyhedron();
+                let loops = poly
+                    .faces()
+                    .iter()
+                    .map(|fc| fc.vertices.iter().map(|&i| poly.vertices()[i]).collect())
+                    .collect();
+                FaceReference::new(
+                    geometry.face_normals().collect(),
+                    loops,
+                    geometry.bottom_face(),
+                    ground_normal,
+                    d.reference == "heading",
+                )
+            });
             let dr = Drive {
                 suspension,
                 centre,
                 ellipse,
                 frame: frame.0,
                 mass: mass.0,
+                face_reference,
             };
             let cb = dr.clone();
             b.add_callback(Arc::new(

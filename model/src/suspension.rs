@@ -12,10 +12,36 @@
 //!   c(t) = p0 + q(t) (frame coordinates), every spring is stretched by T0 / k_s (pretension T0):
 //!   L_i(t) = |A_i - c(t) - u_i r_e| - L_s0 - T0 / k_s. The tension is
 //!   T_i = k_s max(0, |A_i - E_i| - L_i(t) - L_s0) along the string.
+//!   An optional [`StringSchedule`] supplies L_i(t) from outside instead (a servo schedule as
+//!   the real servos would execute it: the hardware crate's closed-loop check); without one the
+//!   drive-derived L_i(t) above is used, bit for bit as before.
 
 use crate::drive::Ellipse;
 use glam::{DQuat, DVec3};
 use polyroll_engine::{State, Wrench};
+use std::sync::Arc;
+
+/// String lengths L_i(t) supplied from outside the drive, e.g. by a servo schedule.
+pub trait StringLengths: Send + Sync + std::fmt::Debug {
+    /// Writes the servo-set string length L_i(t) of every string i at time `t` (s) into `out`,
+    /// in m: the same quantity as the drive-derived L_i(t) of the module docs (string only, the
+    /// spring excluded; a negative value acts as 0). `out.len()` is the number of anchors.
+    fn lengths(&self, t: f64, out: &mut [f64]);
+}
+
+/// A shared external string-length schedule. Two schedules are equal when they are the same
+/// object (`Arc::ptr_eq`).
+#[derive(Debug, Clone)]
+pub struct StringSchedule(pub Arc<dyn StringLengths>);
+
+impl PartialEq for StringSchedule {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+}
+
+/// Strings whose scheduled lengths fit in a stack buffer (more fall back to a heap buffer).
+const STACK_STRINGS: usize = 64;
 
 /// Which suspension model, with its parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -47,6 +73,8 @@ pub enum Suspension {
         pretension: f64,
         /// Damping along each string, N s/m.
         damping: f64,
+        /// Externally supplied string lengths L_i(t); `None` derives them from the drive.
+        schedule: Option<StringSchedule>,
     },
 }
 
@@ -64,6 +92,49 @@ pub struct Drive {
     pub frame: usize,
     /// Index of the moving-mass body.
     pub mass: usize,
+    /// If set, the drive is referenced to the face the frame rests on (see
+    /// [`Drive::face_rotation`]).
+    pub face_reference: Option<FaceReference>,
+}
+
+/// The faces of the frame for a face-referenced drive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceReference {
+    /// Outward unit normal of each face, frame coordinates.
+    pub normals: Vec<DVec3>,
+    /// Q_k taking the rest pose's bottom face normal to face k's, frame coordinates.
+    pub rotations: Vec<DQuat>,
+    /// The ground's outward unit normal, world.
+    pub ground_normal: DVec3,
+    /// Vertex loops of the faces, frame coordinates (for the heading reference).
+    pub loops: Vec<Vec<DVec3>>,
+    /// Heading reference instead of face reference.
+    pub heading: bool,
+}
+
+impl FaceReference {
+    /// From the outward face normals (frame coordinates) and the index of the rest pose's
+    /// bottom face.
+    pub fn new(
+        normals: Vec<DVec3>,
+        loops: Vec<Vec<DVec3>>,
+        bottom: usize,
+        ground_normal: DVec3,
+        heading: bool,
+    ) -> Self {
+        let n0 = normals[bottom];
+        let rotations = normals
+            .iter()
+            .map(|n| DQuat::from_rotation_arc(n0, *n))
+            .collect();
+        Self {
+            normals,
+            rotations,
+            ground_normal,
+            loops,
+            heading,
+        }
+    }
 }
 
 impl Drive {
@@ -80,17 +151,13 @@ impl Drive {
                 rotates_with_frame,
                 arm_includes_ellipse,
             } => {
-                let o = if *rotates_with_frame {
-                    f.orientation
-                } else {
-                    DQuat::IDENTITY
-                };
+                let (o, turns_with_frame) = self.drive_orientation(f, *rotates_with_frame);
                 let local = self.centre + q;
                 let rest = f.position + o * local;
                 let arm_rest = o * local;
                 // Velocity of the rest point: frame velocity + rotation + drive.
                 let rest_vel = f.velocity
-                    + if *rotates_with_frame {
+                    + if turns_with_frame {
                         f.angular_velocity.cross(arm_rest) + o * qd
                     } else {
                         qd
@@ -112,14 +179,35 @@ impl Drive {
                 rest_length,
                 pretension,
                 damping,
+                schedule,
             } => {
                 let c = self.centre + q;
+                // Scheduled lengths, if any: into a stack buffer (no allocation per step for up
+                // to STACK_STRINGS strings).
+                let mut stack = [0.0f64; STACK_STRINGS];
+                let mut heap = Vec::new();
+                let scheduled: Option<&[f64]> = schedule.as_ref().map(|s| {
+                    let buffer: &mut [f64] = if anchors.len() <= STACK_STRINGS {
+                        &mut stack[..anchors.len()]
+                    } else {
+                        heap.resize(anchors.len(), 0.0);
+                        &mut heap
+                    };
+                    s.0.lengths(t, buffer);
+                    &*buffer
+                });
                 let (mut on_mass, mut torque, mut max_t) = (DVec3::ZERO, DVec3::ZERO, 0.0f64);
-                for (a, u) in anchors.iter().zip(exits) {
-                    // Servo-set string length for the drive path (frame coordinates).
-                    let string = (*a - c - *u * *exit_radius).length()
-                        - rest_length
-                        - pretension / stiffness;
+                for (i, (a, u)) in anchors.iter().zip(exits).enumerate() {
+                    // Servo-set string length: scheduled, or for the drive path (frame
+                    // coordinates).
+                    let string = match scheduled {
+                        Some(lengths) => lengths[i],
+                        None => {
+                            (*a - c - *u * *exit_radius).length()
+                                - rest_length
+                                - pretension / stiffness
+                        }
+                    };
                     let aw = f.position + f.orientation * *a;
                     let ew = m.position + f.orientation * (*u * *exit_radius);
                     let d = aw - ew;
@@ -144,6 +232,74 @@ impl Drive {
         }
     }
 
+    /// World orientation of the drive's coordinates for a frame in state `f`, and whether they
+    /// turn with the frame (so that the rest point moves with its angular velocity):
+    /// - world-fixed (`rotates` false): identity;
+    /// - frame or face reference: R_frame Q_k;
+    /// - heading reference: a turn about the ground normal that points the drive's +x at the
+    ///   bottom face's edge most nearly along +x (downhill), favouring the side that brings
+    ///   the centroid back toward y = 0: an icosahedron then rolls edge by edge in zig-zag along
+    ///   its heading, as a controller with a face sensor and a compass would drive it.
+    pub fn drive_orientation(
+        &self,
+        f: &polyroll_engine::BodyState,
+        rotates: bool,
+    ) -> (DQuat, bool) {
+        if !rotates {
+            return (DQuat::IDENTITY, false);
+        }
+        match &self.face_reference {
+            Some(r) if r.heading => {
+                let n = r.ground_normal;
+                let k = self.bottom_face(f.orientation);
+                let pts = &r.loops[k];
+                let centre = pts.iter().sum::<DVec3>() / pts.len() as f64;
+                let forward = (DVec3::Y.cross(n)).normalize_or_zero();
+                let lateral = n.cross(forward);
+                let offside = f.position.dot(lateral);
+                let mut best = (f64::NEG_INFINITY, forward);
+                for (i, a) in pts.iter().enumerate() {
+                    let b = pts[(i + 1) % pts.len()];
+                    let mid = f.orientation * ((*a + b) * 0.5 - centre);
+                    let d = (mid - n * mid.dot(n)).normalize_or_zero();
+                    let score = d.dot(forward) - 2.0 * offside * d.dot(lateral);
+                    if score > best.0 {
+                        best = (score, d);
+                    }
+                }
+                (DQuat::from_rotation_arc(forward, best.1), false)
+            }
+            _ => (f.orientation * self.face_rotation(f.orientation), true),
+        }
+    }
+
+    /// Index of the face the frame rests on (face-referenced drives only; 0 otherwise).
+    fn bottom_face(&self, frame_orientation: DQuat) -> usize {
+        let Some(faces) = &self.face_reference else {
+            return 0;
+        };
+        let down = frame_orientation.conjugate() * -faces.ground_normal;
+        let mut best = (f64::NEG_INFINITY, 0usize);
+        for (k, n) in faces.normals.iter().enumerate() {
+            let d = n.dot(down);
+            if d > best.0 {
+                best = (d, k);
+            }
+        }
+        best.1
+    }
+
+    /// Q_k: for a face-referenced drive, the rotation (frame coordinates) taking the rest pose's
+    /// bottom face to the face k the frame now rests on (shortest arc between their outward
+    /// normals; about the axis for a prism), so the drive keeps its orientation relative to the
+    /// ground face by face, as a controller with a face sensor would do. Identity otherwise.
+    pub fn face_rotation(&self, frame_orientation: DQuat) -> DQuat {
+        let Some(faces) = &self.face_reference else {
+            return DQuat::IDENTITY;
+        };
+        faces.rotations[self.bottom_face(frame_orientation)]
+    }
+
     /// Adds the suspension's wrenches for time `t` to `wrenches` (an engine force callback).
     pub fn apply(&self, t: f64, state: &State, wrenches: &mut [Wrench]) {
         let (on_mass, on_frame, torque, _) = self.forces(t, state);
@@ -161,11 +317,7 @@ impl Drive {
             } => *rotates_with_frame,
             Suspension::Strings { .. } => true,
         };
-        let o = if rotates {
-            f.orientation
-        } else {
-            DQuat::IDENTITY
-        };
+        let (o, _) = self.drive_orientation(f, rotates);
         f.position + o * (self.centre + self.ellipse.offset(t))
     }
 }

@@ -1,0 +1,74 @@
+//! From a configuration to the analytical model's inputs: the corrected model for any frame, and
+//! the single-value listing's own inputs (faithful mode) for prisms with relative drives.
+
+use super::corrected::{CorrectedInputs, TipGeometry};
+use super::faithful::{SingleValueInputs, SolidKind};
+use crate::config::Config;
+use crate::error::ModelError;
+use crate::robot::Robot;
+
+/// The corrected model's geometry and inputs for `config` (which needs a moving mass and a
+/// drive): edges and radii from the frame's vertices, the drive resolved to metres as the robot
+/// builder does, the rest point in the report's 2D axes (x forward, y up).
+pub fn corrected_inputs(config: &Config) -> Result<(TipGeometry, CorrectedInputs), ModelError> {
+    let robot = Robot::build(config)?;
+    let g = &robot.geometry;
+    let (e_x, _) = g.front_edge();
+    let (b_x, _) = g.back_edge();
+    let geometry = TipGeometry::new(e_x, b_x, g.inradius(), g.rolling_radius())?;
+    let (Some(drive), Some((mm, _))) = (&robot.drive, robot.moving_mass) else {
+        return Err(ModelError::Config(
+            "the analytical model needs a [mass] and a [drive]".into(),
+        ));
+    };
+    let mut inputs = CorrectedInputs::new(
+        robot.frame_mass,
+        mm,
+        [drive.centre.x, drive.centre.z],
+        drive.ellipse.omega,
+        config.ground.friction,
+    );
+    inputs.r1 = drive.ellipse.r1;
+    inputs.r2 = drive.ellipse.r2;
+    inputs.phi = drive.ellipse.phi;
+    inputs.include_sag = true;
+    Ok((geometry, inputs))
+}
+
+/// The single-value MATLAB listing's inputs for `config`: a prism with a `relative` drive, in the
+/// listing's units (its geometry has edge 1; rm is given relative to l).
+pub fn single_value_inputs(config: &Config) -> Result<SingleValueInputs, ModelError> {
+    let f = &config.frame;
+    let (Some(sides), Some(m), Some(d)) = (f.sides, &config.mass, &config.drive) else {
+        return Err(ModelError::Config(
+            "--faithful reproduces the single-value listing: it needs a prism frame with a \
+             [mass] and a [drive]"
+                .into(),
+        ));
+    };
+    if d.encoding != "relative" {
+        return Err(ModelError::range(
+            "drive.encoding",
+            &d.encoding,
+            "\"relative\" (the listing's encoding) with --faithful",
+        ));
+    }
+    let mf = match &f.mass {
+        crate::config::MassValue::Kg(m) => *m,
+        crate::config::MassValue::Law(_) => crate::frame::report_frame_mass(sides, f.edge_length),
+    };
+    let mut inputs = SingleValueInputs::report();
+    inputs.l = f.edge_length;
+    inputs.mf = mf;
+    inputs.mm = m.mass;
+    inputs.n = sides as f64;
+    inputs.rm = m.radius / f.edge_length;
+    inputs.kind = SolidKind::Prism;
+    inputs.mu = config.ground.friction;
+    inputs.po = [d.offset[0], d.offset[1], 0.0];
+    inputs.r1 = d.r1;
+    inputs.r2 = d.r2;
+    inputs.phi = d.phi;
+    inputs.omega = d.omega;
+    Ok(inputs)
+}
