@@ -210,12 +210,24 @@ impl Metrics {
             let p = state.bodies[mass.0].position;
             let local = f.orientation.conjugate() * (p - f.position);
             self.max_excursion = self.max_excursion.max(local.length());
-            let inside = robot
-                .geometry
-                .polyhedron()
-                .faces()
-                .iter()
-                .all(|fc| fc.offset - fc.normal.dot(local) - r_m >= -1e-3);
+            // Ball models: the centre within r_i - r_m of the centroid; strings (a sphere kept
+            // inside by contact): not through any face by more than 1 mm.
+            let strings = robot.mass.is_some()
+                && robot
+                    .config
+                    .mass
+                    .as_ref()
+                    .is_some_and(|m| m.suspension == "strings");
+            let inside = if strings {
+                robot
+                    .geometry
+                    .polyhedron()
+                    .faces()
+                    .iter()
+                    .all(|fc| fc.offset - fc.normal.dot(local) - r_m >= -1e-3)
+            } else {
+                local.length() <= robot.geometry.inradius() - r_m
+            };
             if !inside {
                 self.contained = false;
             }

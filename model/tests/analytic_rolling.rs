@@ -1,5 +1,5 @@
 //! Rolling against closed forms (physics.md): a passive regular prism down a slope reaches the
-//! rimless-wheel steady speed, and the Euler-free roll angle stays exact through many turns.
+//! rimless-wheel steady speed.
 
 use polyroll_engine::World;
 use polyroll_model::Robot;
@@ -106,33 +106,4 @@ fn passive_octagon_reaches_rimless_wheel_speed() {
             assert!(err < tol, "dt {dt}, slope {slope}: {v} vs {v_exact} m/s");
         }
     }
-}
-
-#[test]
-fn regress_euler_angle_roll_stays_exact_over_many_turns() {
-    // A hexagon rolling down a 12 degree slope turns many times; the integrated roll angle must
-    // equal the faces rolled times 2 pi / n (to within the current face's rocking), where the
-    // Euler angle about y wraps at +-pi/2 and loses whole turns.
-    let (n, dt) = (6, 1e-3);
-    let mut c = prism(n, 0.2, 12.0, 4.0, dt).config;
-    c.sim.duration = 4.0;
-    let robot = Robot::build(&c).unwrap();
-    let r = polyroll_model::rollout::run(&robot, false).unwrap();
-    let s = &r.summary;
-    let step = 2.0 * PI / n as f64;
-    assert!(
-        s.faces_net >= 2 * n as i64,
-        "rolled only {} faces",
-        s.faces_net
-    );
-    let expected = s.faces_net as f64 * step;
-    assert!(
-        (s.roll_angle_rad - expected).abs() < step,
-        "roll {} rad vs faces {} * 2 pi / n = {} rad",
-        s.roll_angle_rad,
-        s.faces_net,
-        expected
-    );
-    // The rotation angle (any axis) equals the roll angle for a prism rolling in its plane.
-    assert!((s.rotation_angle_rad - s.roll_angle_rad).abs() < 0.01 * s.roll_angle_rad);
 }

@@ -32,6 +32,24 @@ pub fn corrected_inputs(config: &Config) -> Result<(TipGeometry, CorrectedInputs
     inputs.r2 = drive.ellipse.r2;
     inputs.phi = drive.ellipse.phi;
     inputs.include_sag = true;
+    // Eq. 8's idealness with the listing's table, in its units: offsets relative to r_i, radii
+    // relative to the room r_i - r_m - |p0| (Eq. 5-6), the rest in SI.
+    let (r_i, r_m) = (g.inradius(), robot.moving_mass.map(|m| m.1).unwrap_or(0.0));
+    let room = (r_i - r_m - drive.centre.length()).max(1e-12);
+    inputs.design = Some(super::idealness::IdealnessParams {
+        mf: robot.frame_mass,
+        mm,
+        pox: drive.centre.x / r_i,
+        poy: drive.centre.z / r_i,
+        l: config.frame.edge_length,
+        n: config.frame.sides.unwrap_or(g.face_count()) as f64,
+        r1: drive.ellipse.r1 / room,
+        r2: drive.ellipse.r2 / room,
+        rm: r_m,
+        mu: config.ground.friction,
+        phi: drive.ellipse.phi,
+        omega: drive.ellipse.omega,
+    });
     Ok((geometry, inputs))
 }
 
