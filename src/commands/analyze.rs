@@ -97,7 +97,7 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let (geometry, inputs) = from_config::corrected_inputs(&config)?;
-    let r = analytic::evaluate_corrected(geometry, inputs.clone())?;
+    let r = analytic::evaluate_corrected(geometry, inputs)?;
     let out = json!({
         "mode": "corrected",
         "min_moment_front_nm": r.min_moment_front,
