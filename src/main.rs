@@ -3,6 +3,7 @@
 
 mod commands;
 mod plots;
+mod replay;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

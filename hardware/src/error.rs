@@ -95,6 +95,35 @@ pub enum HardwareError {
         /// What is wrong.
         reason: String,
     },
+
+    /// A text export (schedule CSV, SYNC_WRITE hex dump) that cannot be parsed back.
+    #[error("malformed {format} at line {line}: {reason}")]
+    MalformedExport {
+        /// Which export, e.g. `"schedule CSV"`.
+        format: &'static str,
+        /// 1-based line number in the text.
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+
+    /// A schedule that cannot be built from the robot as configured (no drive, a suspension
+    /// without strings, servo IDs that do not match the strings, ...).
+    #[error("invalid schedule: {reason}")]
+    InvalidSchedule {
+        /// What is wrong, naming the configuration field or option.
+        reason: String,
+    },
+
+    /// The model crate rejected a robot or a rollout failed (the closed-loop check).
+    #[error("model: {0}")]
+    Model(String),
+}
+
+impl From<polyroll_model::ModelError> for HardwareError {
+    fn from(err: polyroll_model::ModelError) -> Self {
+        Self::Model(err.to_string())
+    }
 }
 
 impl HardwareError {
@@ -178,6 +207,37 @@ pub(crate) fn check_positive(
             field,
             value,
             "finite and > 0",
+            unit,
+        ))
+    }
+}
+
+/// Checks that `value` (in `unit`) is finite; the error names `field`.
+pub(crate) fn check_finite(
+    field: &str,
+    value: f64,
+    unit: &'static str,
+) -> Result<f64, HardwareError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(HardwareError::invalid_value(field, value, "finite", unit))
+    }
+}
+
+/// Checks that `value` (in `unit`) is finite and >= 0; the error names `field`.
+pub(crate) fn check_non_negative(
+    field: &str,
+    value: f64,
+    unit: &'static str,
+) -> Result<f64, HardwareError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(HardwareError::invalid_value(
+            field,
+            value,
+            "finite and >= 0",
             unit,
         ))
     }

@@ -24,6 +24,48 @@ pub struct Config {
     /// Simulation settings.
     #[serde(default)]
     pub sim: SimConfig,
+    /// The scenarios of the optimizer's `robust` objective (worst case over all of them).
+    #[serde(default)]
+    pub robust: Option<RobustConfig>,
+}
+
+/// `[robust]`: the worst case of the rolling fitness is taken over every combination.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobustConfig {
+    /// Ground friction values mu, each [0, 10]; default [0.5, 0.7].
+    #[serde(default = "default_robust_friction")]
+    pub friction: Vec<f64>,
+    /// Time steps, s, each [1e-5, 0.05]; default [0.001, 1/60].
+    #[serde(default = "default_robust_dt")]
+    pub dt: Vec<f64>,
+    /// Factors on the moving mass, each [0.1, 10]; default [0.9, 1.1].
+    #[serde(default = "default_robust_scale")]
+    pub moving_mass_scale: Vec<f64>,
+    /// Factors on the frame mass, each [0.1, 10]; default [0.9, 1.1].
+    #[serde(default = "default_robust_scale")]
+    pub frame_mass_scale: Vec<f64>,
+}
+
+fn default_robust_friction() -> Vec<f64> {
+    vec![0.5, 0.7]
+}
+fn default_robust_dt() -> Vec<f64> {
+    vec![0.001, 1.0 / 60.0]
+}
+fn default_robust_scale() -> Vec<f64> {
+    vec![0.9, 1.1]
+}
+
+impl Default for RobustConfig {
+    fn default() -> Self {
+        Self {
+            friction: default_robust_friction(),
+            dt: default_robust_dt(),
+            moving_mass_scale: default_robust_scale(),
+            frame_mass_scale: default_robust_scale(),
+        }
+    }
 }
 
 /// `[frame]`.
@@ -512,6 +554,35 @@ impl Config {
                     &d.encoding,
                     "\"absolute\" | \"relative\" | \"report_cpp\"",
                 ));
+            }
+        }
+        if let Some(r) = &self.robust {
+            for (name, list, lo, hi, unit) in [
+                ("robust.friction", &r.friction, 0.0, 10.0, ""),
+                ("robust.dt", &r.dt, 1e-5, 0.05, "s"),
+                (
+                    "robust.moving_mass_scale",
+                    &r.moving_mass_scale,
+                    0.1,
+                    10.0,
+                    "",
+                ),
+                (
+                    "robust.frame_mass_scale",
+                    &r.frame_mass_scale,
+                    0.1,
+                    10.0,
+                    "",
+                ),
+            ] {
+                if list.is_empty() {
+                    return Err(ModelError::Config(format!(
+                        "{name} must list at least one value"
+                    )));
+                }
+                for (i, v) in list.iter().enumerate() {
+                    check_range(&format!("{name}[{i}]"), *v, lo, hi, unit)?;
+                }
             }
         }
         let s = &self.sim;

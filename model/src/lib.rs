@@ -29,6 +29,7 @@ pub mod presets;
 pub mod robot;
 pub mod rollout;
 pub mod suspension;
+pub mod validate;
 
 pub use config::Config;
 pub use error::ModelError;

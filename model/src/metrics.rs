@@ -11,7 +11,9 @@
 //!   contact-free interval longer than 2 steps; `max_clearance_m` the largest lowest-vertex gap.
 //! - `slip_ratio` = |d - d_roll| / max(|d|, l), with d the centroid's displacement downhill and
 //!   d_roll = roll angle * 2 e_x / (pi - dihedral) the distance rolling alone would give
-//!   (l n / 2 pi per radian for a prism): 0 for pure rolling, about 1 for pure sliding.
+//!   (l n / 2 pi per radian for a prism): 0 for pure rolling, about 1 for pure sliding. A
+//!   platonic solid rolls about a new edge each time: d is its centroid's horizontal path length
+//!   and d_roll = 2 e_x per face change.
 
 use crate::robot::Robot;
 use glam::DVec3;
@@ -104,6 +106,8 @@ pub struct Metrics {
     fast: u64,
     clarabel: u64,
     steps: u64,
+    path: f64,
+    prev_position: DVec3,
 }
 
 impl Metrics {
@@ -141,6 +145,8 @@ impl Metrics {
             fast: 0,
             clarabel: 0,
             steps: 0,
+            path: 0.0,
+            prev_position: f.position,
         }
     }
 
@@ -165,6 +171,9 @@ impl Metrics {
         self.rotation += quat_log(dq).length();
         self.prev_q = f.orientation;
         let n = robot.ground_normal;
+        let step = f.position - self.prev_position;
+        self.path += (step - n * step.dot(n)).length();
+        self.prev_position = f.position;
         self.max_height = self.max_height.max(f.position.dot(n));
         // Lowest vertex above the ground (the ground passes through the origin).
         let gap = robot
@@ -237,6 +246,11 @@ impl Metrics {
         }
     }
 
+    /// The roll angle accumulated so far, rad.
+    pub fn roll_angle(&self) -> f64 {
+        self.roll
+    }
+
     fn close_hop(&mut self) {
         if self.run_airborne > 2 {
             self.hops += 1;
@@ -258,8 +272,16 @@ impl Metrics {
         let l = robot.config.frame.edge_length;
         let (e_x, _) = g.front_edge();
         let exterior = std::f64::consts::PI - g.dihedral_angle_rad();
-        let d_roll = self.roll * 2.0 * e_x / exterior;
-        let slip_ratio = (along - d_roll).abs() / along.abs().max(l);
+        // Prisms roll about their axis; a platonic solid rolls about a different edge each time,
+        // so its horizontal path length is compared with 2 e_x per face change.
+        let prism = matches!(g.shape(), crate::frame::FrameShape::Prism { .. });
+        let (dist, d_roll) = if prism {
+            (along, self.roll * 2.0 * e_x / exterior)
+        } else {
+            // Each face change carries the centroid 2 e_x along its (zig-zag) path.
+            (self.path, self.face_changes as f64 * 2.0 * e_x)
+        };
+        let slip_ratio = (dist - d_roll).abs() / dist.abs().max(l);
         let duration = state.time;
         let n = match g.shape() {
             crate::frame::FrameShape::Prism { sides, .. } => *sides,

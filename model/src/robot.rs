@@ -172,7 +172,20 @@ impl Robot {
                 )));
             }
             let frame_pos = q0 * DVec3::new(0.0, 0.0, r_i);
-            let start = frame_pos + centre + ellipse.offset(0.0) - DVec3::new(0.0, 0.0, sag);
+            // The mass starts where it hangs: g m / k below its rest point, with k the
+            // suspension's vertical stiffness (for strings, sum k_s (u_i . z)^2 over the strings'
+            // directions u_i, 4 k_s for an icosahedron's 12).
+            let start_sag = match (m.suspension.as_str(), &m.strings) {
+                ("strings", Some(st)) => {
+                    let k_z: f64 = string_anchors(&geometry, &shape, &st.anchors)?
+                        .iter()
+                        .map(|a| st.spring_stiffness * a.normalize_or_zero().z.powi(2))
+                        .sum();
+                    m.mass * STANDARD_GRAVITY / k_z.max(1e-12)
+                }
+                _ => sag,
+            };
+            let start = frame_pos + centre + ellipse.offset(0.0) - DVec3::new(0.0, 0.0, start_sag);
             let strings = m.suspension == "strings";
             let mass = b.add_body(
                 Body::point_mass(

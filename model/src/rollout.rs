@@ -25,6 +25,8 @@ pub struct Sample {
     pub face: usize,
     /// Contact points this step.
     pub contacts: usize,
+    /// Roll angle so far (integrated from w), rad; not written to the CSV.
+    pub roll_angle_rad: f64,
 }
 
 /// The trajectory CSV header.
@@ -89,6 +91,7 @@ pub fn run_with(
                     .geometry
                     .face_index(f.orientation, robot.ground_normal),
                 contacts: world.stats().contacts,
+                roll_angle_rad: metrics.roll_angle(),
             });
         }
     }

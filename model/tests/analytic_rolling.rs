@@ -3,64 +3,28 @@
 
 use polyroll_engine::World;
 use polyroll_model::Robot;
-use polyroll_model::config::from_toml_str;
-use std::f64::consts::PI;
+use polyroll_model::validate::closed_form::RimlessWheel;
+use polyroll_model::validate::scenes::{self, Frame};
 
-const G: f64 = 9.81;
-
-/// A prism on a slope, set pivoting about its front bottom edge at `w0` rad/s: the centroid
-/// moves with w0 x (centroid - edge) = w0 (r_i, 0, e_x) in the slope's frame.
+/// A uniform solid prism (1 kg, 0.3 m long, friction 1.2) on a slope, set pivoting about its
+/// front bottom edge at `w0` rad/s: the centroid moves with w0 x (centroid - edge) =
+/// w0 (r_i, 0, e_x) in the slope's frame ([`scenes::set_pivoting`]).
 fn prism(n: usize, l: f64, slope_deg: f64, w0: f64, dt: f64) -> Robot {
-    let (ri, ex) = (l / (2.0 * (PI / n as f64).tan()), l / 2.0);
-    let q = glam::DQuat::from_rotation_y(slope_deg.to_radians());
-    let v = q * glam::DVec3::new(w0 * ri, 0.0, w0 * ex);
-    let (vx, vz) = (v.x, v.z);
-    let text = format!(
-        r#"
-[frame]
-shape = "prism"
-sides = {n}
-edge_length = {l}
-length = 0.3
-mass = 1.0
-inertia = "solid"
-[ground]
-friction = 1.2
-slope_deg = {slope_deg}
-[sim]
-dt = {dt}
-initial_velocity = [{vx}, 0.0, {vz}]
-initial_angular_velocity = [0.0, {w0}, 0.0]
-"#
-    );
-    Robot::build(&from_toml_str(&text, &[]).unwrap()).unwrap()
+    let frame = Frame::prism(n, l);
+    let mut c = scenes::passive(frame, 1.0, slope_deg, 1.2, 10.0);
+    scenes::set_pivoting(&mut c, &frame.geometry().unwrap(), w0);
+    c.sim.dt = dt;
+    Robot::build(&c).unwrap()
 }
 
 /// Steady rimless-wheel speed along the slope, m/s (physics.md), and the post-impact w0.
 fn rimless_wheel_speed(n: usize, l: f64, gamma: f64) -> (f64, f64) {
-    let a = PI / n as f64;
-    let r = l / (2.0 * a.sin());
-    let ic = r * r * (1.0 + 2.0 * a.cos().powi(2)) / 6.0; // per unit mass
-    let ie = ic + r * r;
-    let eta = (ic + r * r * (2.0 * a).cos()) / ie;
-    assert!(
-        2.0 * eta * eta * a.sin() * gamma.sin() >= (1.0 - eta * eta) * (1.0 - (a - gamma).cos()),
-        "no steady cycle"
-    );
-    let k = 4.0 * G * r * a.sin() * gamma.sin() / ie;
-    let w1 = (k / (1.0 - eta * eta)).sqrt();
-    let w0 = eta * w1;
-    let c = 2.0 * G * r / ie;
-    // T = integral of d th / w(th), th from gamma - alpha to gamma + alpha (Simpson).
-    let (lo, hi, m) = (gamma - a, gamma + a, 20_000);
-    let f = |th: f64| 1.0 / (w0 * w0 + c * ((gamma - a).cos() - th.cos())).sqrt();
-    let hstep = (hi - lo) / m as f64;
-    let mut s = f(lo) + f(hi);
-    for i in 1..m {
-        s += f(lo + i as f64 * hstep) * if i % 2 == 1 { 4.0 } else { 2.0 };
-    }
-    let period = s * hstep / 3.0;
-    (l / period, w0)
+    let wheel = RimlessWheel {
+        sides: n,
+        edge_length: l,
+    };
+    let cycle = wheel.steady_cycle(gamma).expect("no steady cycle");
+    (cycle.speed, cycle.w_after)
 }
 
 /// Mean speed along the slope over the faces rolled after `settle` face changes.

@@ -4,6 +4,7 @@
 
 pub mod analyze;
 pub mod demo;
+mod demo_parts;
 pub mod geometry;
 pub mod optimize;
 pub mod presets;

@@ -1,12 +1,328 @@
-//! `polyroll optimize` (being written).
+//! `polyroll optimize`: the report's GA, its FGA-style GA, CMA-ES, Nelder-Mead or a hybrid over
+//! the analytical objective, a rollout's rolling fitness, or its worst case over scenarios.
 
-use clap::Args;
+use super::source::ConfigSource;
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use polyroll_model::Config;
+use polyroll_optimize::objectives::{
+    AnalyticObjective, ConfigGene, SimObjective, SimScore, default_sim_genes, parse_genes,
+};
+use polyroll_optimize::{
+    Budget, Checkpoint, CmaesParams, FgaParams, GaParams, HybridParams, Method, NelderMeadParams,
+    Objective, Optimizer, RunSettings,
+};
+use std::io::IsTerminal;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Which fitness is maximised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ObjectiveKind {
+    /// The report's continuous analytical test (12 genes, `find_vars` ranges).
+    Analytic,
+    /// A rollout's rolling fitness (net faces per minute, slip, hops, containment).
+    Sim,
+    /// The `sim` fitness's worst case over the config's `[robust]` scenarios.
+    Robust,
+}
+
+/// Which optimizer runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodName {
+    /// The report's MATLAB GA (elitist archive, per-gene crossover from the breeders).
+    Ga,
+    /// The FGA-style GA of the report's C++ listing.
+    Fga,
+    /// CMA-ES, bounded.
+    Cmaes,
+    /// Nelder-Mead, bounded.
+    NelderMead,
+    /// A GA, then local search from its best.
+    Hybrid,
+}
 
 /// Arguments of `polyroll optimize`.
 #[derive(Debug, Args)]
-pub struct OptimizeArgs {}
+pub struct OptimizeArgs {
+    /// The fitness to maximise.
+    #[arg(long, value_enum, default_value = "sim")]
+    pub objective: ObjectiveKind,
+    /// The optimizer.
+    #[arg(long, value_enum, default_value = "cmaes")]
+    pub method: MethodName,
+    #[command(flatten)]
+    pub source: ConfigSource,
+    /// Genes for `sim` / `robust`: `path=lo:hi,...` over config fields (units of the field), e.g.
+    /// `drive.omega=6:15,drive.r1=0:0.16`. Default: the drive and the damping.
+    #[arg(long, value_name = "PATH=LO:HI,...")]
+    pub genes: Option<String>,
+    /// Seed of the run: the same seed gives the same result on any number of threads.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Generations to run.
+    #[arg(long)]
+    pub generations: Option<u64>,
+    /// Population size (per generation).
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// Largest number of fitness evaluations.
+    #[arg(long)]
+    pub budget: Option<u64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder: history.csv, individuals.csv, best.toml, checkpoint.json, history.svg.
+    #[arg(long, value_name = "DIR")]
+    pub out: std::path::PathBuf,
+    /// Continue the run in DIR from its checkpoint.json.
+    #[arg(long)]
+    pub resume: bool,
+    /// Print the result as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The objective with what it needs to write the best design back as a config.
+enum Problem {
+    Analytic(AnalyticObjective),
+    Sim(Box<SimObjective>),
+}
+
+impl Problem {
+    fn objective(&self) -> &dyn Objective {
+        match self {
+            Problem::Analytic(o) => o,
+            Problem::Sim(o) => o.as_ref(),
+        }
+    }
+
+    /// (name, value) of each decoded gene.
+    fn params(&self, genes: &[f64]) -> Vec<(String, f64)> {
+        match self {
+            Problem::Analytic(_) => {
+                let g: [f64; 12] = genes.try_into().unwrap_or([0.0; 12]);
+                let v = polyroll_model::analytic::faithful::find_vars(&g);
+                [
+                    ("mf", v.mf),
+                    ("mm", v.mm),
+                    ("pox", v.pox),
+                    ("poy", v.poy),
+                    ("l", v.l),
+                    ("n", v.n),
+                    ("r1_frac", v.r1_frac),
+                    ("r2_frac", v.r2_frac),
+                    ("rm", v.rm),
+                    ("mu", v.mu),
+                    ("phi", v.phi),
+                    ("omega", v.omega),
+                ]
+                .into_iter()
+                .map(|(k, x)| (k.to_string(), x))
+                .collect()
+            }
+            Problem::Sim(o) => o
+                .genes()
+                .iter()
+                .zip(genes)
+                .map(|(g, x)| (g.path.clone(), g.lo + (g.hi - g.lo) * x))
+                .collect(),
+        }
+    }
+
+    /// The best design as a loadable configuration.
+    fn best_toml(&self, genes: &[f64]) -> anyhow::Result<String> {
+        match self {
+            Problem::Sim(o) => Ok(o.config(genes).map_err(anyhow::Error::msg)?.to_toml()),
+            Problem::Analytic(_) => {
+                let g: [f64; 12] = genes.try_into().context("12 genes")?;
+                let v = polyroll_model::analytic::faithful::find_vars(&g);
+                let c = polyroll_model::analytic::from_config::find_vars_config(&v)?;
+                Ok(c.to_toml())
+            }
+        }
+    }
+}
+
+fn build_problem(args: &OptimizeArgs) -> anyhow::Result<Problem> {
+    if args.objective == ObjectiveKind::Analytic {
+        if args.genes.is_some() {
+            bail!("--genes applies to the sim and robust objectives (analytic has find_vars' 12)");
+        }
+        return Ok(Problem::Analytic(AnalyticObjective));
+    }
+    let base: Config = args.source.load()?;
+    let genes: Vec<ConfigGene> = match &args.genes {
+        Some(text) => parse_genes(text).map_err(anyhow::Error::msg)?,
+        None => default_sim_genes(),
+    };
+    let score = match args.objective {
+        ObjectiveKind::Robust => SimScore::Robust(base.robust.clone().unwrap_or_default()),
+        _ => SimScore::Nominal,
+    };
+    Ok(Problem::Sim(Box::new(SimObjective::new(
+        base, genes, score,
+    ))))
+}
+
+fn method(args: &OptimizeArgs, dimension: usize) -> Method {
+    let p = args.population;
+    match args.method {
+        MethodName::Ga => {
+            let mut m = GaParams::default();
+            if let Some(p) = p {
+                m.start_population = p;
+                m.child_population = p;
+                m.breeders = (p / 5).max(2);
+            }
+            Method::Ga(m)
+        }
+        MethodName::Fga => {
+            let mut m = FgaParams::default();
+            if let Some(p) = p {
+                m.population = p;
+            }
+            Method::Fga(m)
+        }
+        MethodName::Cmaes => Method::Cmaes(CmaesParams {
+            population: p,
+            ..CmaesParams::default()
+        }),
+        MethodName::NelderMead => Method::NelderMead(NelderMeadParams::default()),
+        MethodName::Hybrid => {
+            let _ = dimension;
+            Method::Hybrid(HybridParams::default())
+        }
+    }
+}
 
 /// Runs the command.
-pub fn run(_args: &OptimizeArgs) -> anyhow::Result<std::process::ExitCode> {
-    anyhow::bail!("optimize is not implemented yet")
+pub fn run(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
+    let problem = build_problem(args)?;
+    let objective = problem.objective();
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let checkpoint_path = args.out.join("checkpoint.json");
+    let mut optimizer = if args.resume {
+        let cp = Checkpoint::load(&checkpoint_path)
+            .with_context(|| format!("--resume: reading {}", checkpoint_path.display()))?;
+        Optimizer::from_checkpoint(cp)?
+    } else {
+        let budget = match (args.generations, args.budget) {
+            (Some(g), Some(e)) => Budget::generations(g).with_evaluations(e),
+            (Some(g), None) => Budget::generations(g),
+            (None, Some(e)) => Budget::evaluations(e),
+            (None, None) => Budget::generations(30),
+        };
+        let settings = RunSettings::new(args.seed, budget).recording_individuals();
+        Optimizer::new(objective, method(args, objective.dimension()), settings)?
+    };
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = args.threads {
+        if t == 0 {
+            bail!("--threads = 0 is out of range: allowed [1, 1024]");
+        }
+        pool = pool.num_threads(t);
+    }
+    let pool = pool.build().context("starting the worker threads")?;
+    let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(1000);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:30} {percent:>3}% gen {msg} eta {eta}")
+                .expect("valid template"),
+        );
+        b
+    });
+    let start = std::time::Instant::now();
+    pool.install(|| -> anyhow::Result<()> {
+        while let Some(record) = optimizer.step(objective)?.cloned() {
+            let rate = record.evaluations as f64 / start.elapsed().as_secs_f64().max(1e-9);
+            if let Some(b) = &bar {
+                b.set_position((optimizer.fraction_done() * 1000.0) as u64);
+                b.set_message(format!(
+                    "{} best {:.4} mean {:.4} {:.1} eval/s",
+                    record.generation, record.best, record.mean, rate
+                ));
+            }
+            optimizer.checkpoint().save(&checkpoint_path)?;
+        }
+        Ok(())
+    })?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let result = optimizer.result().context("no generation ran")?;
+    write_outputs(&args.out, &problem, &result)?;
+    let params = problem.params(&result.best_genes);
+    if args.json {
+        let out = serde_json::json!({
+            "best_fitness": result.best_fitness,
+            "best_genes": result.best_genes,
+            "best_params": params.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect::<serde_json::Map<String, serde_json::Value>>(),
+            "evaluations": result.evaluations,
+            "generations": result.generations,
+            "failures": result.failures.total,
+            "wall_time_s": result.wall_s,
+        });
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!(
+            "best fitness {:.6} after {} evaluations in {} generations ({:.1} s)",
+            result.best_fitness, result.evaluations, result.generations, result.wall_s
+        );
+        for (k, v) in &params {
+            println!("  {k:24} {v:.6}");
+        }
+        println!("wrote {}", args.out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn write_outputs(
+    dir: &Path,
+    problem: &Problem,
+    result: &polyroll_optimize::RunResult,
+) -> anyhow::Result<()> {
+    let mut h = String::from("generation,method,best,mean,stdev,evaluations,failures,wall_s\n");
+    for r in &result.history {
+        h.push_str(&format!(
+            "{},{},{},{},{},{},{},{}\n",
+            r.generation,
+            r.method.name(),
+            r.best,
+            r.mean,
+            r.stdev,
+            r.evaluations,
+            r.failures,
+            r.wall_s
+        ));
+    }
+    std::fs::write(dir.join("history.csv"), h)?;
+    let names: Vec<String> = problem
+        .params(&result.best_genes)
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect();
+    let mut ind = format!("generation,seed,fitness,{}\n", names.join(","));
+    for i in result.individuals.iter().flatten() {
+        let genes: Vec<String> = i.genes.iter().map(|g| g.to_string()).collect();
+        ind.push_str(&format!(
+            "{},{},{},{}\n",
+            i.generation,
+            i.seed,
+            i.fitness,
+            genes.join(",")
+        ));
+    }
+    std::fs::write(dir.join("individuals.csv"), ind)?;
+    std::fs::write(
+        dir.join("best.toml"),
+        problem.best_toml(&result.best_genes)?,
+    )?;
+    let svg = crate::plots::history_svg(&result.history)?;
+    std::fs::write(dir.join("history.svg"), svg)?;
+    Ok(())
 }

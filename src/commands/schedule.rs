@@ -1,12 +1,207 @@
-//! `polyroll schedule` (being written).
+//! `polyroll schedule`: AX-12+ commands for a design's drive (CSV, RoboPlus `.mtn`, SYNC_WRITE
+//! packets) with a feasibility report, sizing and the closed-loop check.
+//!
+//! A thin shell over `polyroll-hardware`: it loads the configuration, builds the robot, turns the
+//! options into a `ScheduleOptions`, and prints the library's `ScheduleReport`. Output: with
+//! `--out FILE` the export goes to the file (a syncwrite export writes FILE and FILE.txt, its hex
+//! dump) and the report to stdout; without it the export goes to stdout (the hex dump for
+//! syncwrite) and the text report to stderr; `--json` prints the report as JSON on stdout (and
+//! writes the export only with `--out`). Exit status 1 if the schedule is infeasible (nothing is
+//! written) unless `--allow-infeasible`.
 
-use clap::Args;
+use super::source::ConfigSource;
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use polyroll_hardware::{
+    ClosedLoop, Schedule, ScheduleOptions, ScheduleReport, ServoId, ServoSpec, SpeedCommand,
+    StringGeometry, StringMapping, schedule_to_csv, schedule_to_hex_dump, schedule_to_motion,
+    schedule_to_syncwrite_bytes, with_string_suspension,
+};
+use polyroll_model::Robot;
+use std::process::ExitCode;
+
+/// Export formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// t_s, then goal and speed per servo ID.
+    Csv,
+    /// RoboPlus Motion pages (at most 7 steps each, chained to loop).
+    Mtn,
+    /// Dynamixel Protocol 1.0 SYNC_WRITE packets (binary, plus a hex dump).
+    Syncwrite,
+}
 
 /// Arguments of `polyroll schedule`.
 #[derive(Debug, Args)]
-pub struct ScheduleArgs {}
+pub struct ScheduleArgs {
+    #[command(flatten)]
+    pub source: ConfigSource,
+    /// Number of servos; must match the strings (12 for an icosahedron, 4 for the octagon).
+    #[arg(long, value_name = "N")]
+    pub servos: Option<usize>,
+    /// Servo IDs in string order: a range `1..12` (inclusive) or a list `1,2,3,4`.
+    #[arg(long, value_name = "IDS")]
+    pub ids: Option<String>,
+    /// Pulley radius at the string, in m (default: the report's Eq. 13, 0.09 m per 1023 ticks).
+    #[arg(long, value_name = "M")]
+    pub pulley_radius: Option<f64>,
+    /// Supply voltage, in V (9-12).
+    #[arg(long, value_name = "V", default_value_t = ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V)]
+    pub voltage: f64,
+    /// Load derating: fraction of the no-load speed reachable under load, in (0, 1].
+    #[arg(long, value_name = "ETA", default_value_t = 1.0)]
+    pub load_derating: f64,
+    /// Steps per drive cycle (the report used 2; .mtn needs a step time >= 0.072 s).
+    #[arg(long, value_name = "K", default_value_t = 2)]
+    pub steps_per_cycle: usize,
+    /// Drive cycles in the export (players loop it).
+    #[arg(long, value_name = "C", default_value_t = 1)]
+    pub cycles: usize,
+    /// Exit radius of the strings on the moving mass, in m (default: mass.strings.exit_radius,
+    /// or the mass radius for a design without strings).
+    #[arg(long, value_name = "M")]
+    pub exit_radius: Option<f64>,
+    /// Write Moving Speed 0 ("no speed control": each servo as fast as it can).
+    #[arg(long)]
+    pub no_speed_control: bool,
+    /// Export format.
+    #[arg(long, value_enum, default_value_t = Format::Csv)]
+    pub format: Format,
+    /// Write the export to this file (syncwrite: also FILE.txt, the hex dump).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<std::path::PathBuf>,
+    /// Print the report as one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the export and exit 0 even if the servos are too slow for it.
+    #[arg(long)]
+    pub allow_infeasible: bool,
+    /// Skip the closed-loop rollouts (faster).
+    #[arg(long)]
+    pub no_closed_loop: bool,
+}
+
+/// Parses `1..12`, `1..=12` or `1,2,3`.
+fn parse_ids(text: &str) -> anyhow::Result<Vec<ServoId>> {
+    let raw: Vec<u8> = if let Some((lo, hi)) = text.split_once("..") {
+        let hi = hi.strip_prefix('=').unwrap_or(hi);
+        let (lo, hi): (u8, u8) = (
+            lo.trim().parse().context("--ids: range start")?,
+            hi.trim().parse().context("--ids: range end")?,
+        );
+        if lo > hi {
+            bail!("--ids {text}: the range start {lo} is above its end {hi}");
+        }
+        (lo..=hi).collect()
+    } else {
+        text.split(',')
+            .map(|id| {
+                id.trim()
+                    .parse::<u8>()
+                    .with_context(|| format!("--ids: {id:?}"))
+            })
+            .collect::<anyhow::Result<_>>()?
+    };
+    raw.into_iter()
+        .map(|id| ServoId::new(id).with_context(|| format!("--ids {text}")))
+        .collect()
+}
 
 /// Runs the command.
-pub fn run(_args: &ScheduleArgs) -> anyhow::Result<std::process::ExitCode> {
-    anyhow::bail!("schedule is not implemented yet")
+pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
+    let config = args.source.load()?;
+    let has_strings = config
+        .mass
+        .as_ref()
+        .is_some_and(|m| m.suspension == "strings");
+    let config = with_string_suspension(&config, args.exit_radius)?;
+    let robot = Robot::build(&config)?;
+    let geometry = StringGeometry::from_robot(&robot)?;
+    let count = geometry.string_count();
+    if let Some(servos) = args.servos {
+        if servos != count {
+            bail!(
+                "--servos {servos}: this design has {count} strings (12 for an icosahedron's \
+                 vertices, 4 for the octagon's alternate sides)"
+            );
+        }
+    }
+    let mut options = ScheduleOptions::new(count)?;
+    if let Some(ids) = &args.ids {
+        options.servo_ids = parse_ids(ids)?;
+    }
+    if let Some(radius) = args.pulley_radius {
+        options.mapping = StringMapping::pulley(radius)?;
+    }
+    options.servo = ServoSpec::ax12()
+        .with_supply_voltage(args.voltage)?
+        .with_load_derating(args.load_derating)?;
+    options.steps_per_cycle = args.steps_per_cycle;
+    options.cycles = args.cycles;
+    if args.no_speed_control {
+        options.speed_command = SpeedCommand::NoSpeedControl;
+    }
+    let path = polyroll_hardware::DrivePath::from_robot(&robot)?;
+    let schedule = Schedule::build(&geometry, &path, &options)?;
+    let closed_loop = if args.no_closed_loop {
+        ClosedLoop::Skip("--no-closed-loop".into())
+    } else if !has_strings {
+        ClosedLoop::Skip(
+            "the design's suspension is not \"strings\" (its anchors were used for the \
+             kinematics only); set mass.suspension = \"strings\" and [mass.strings] to check it"
+                .into(),
+        )
+    } else {
+        ClosedLoop::Run
+    };
+    let report = ScheduleReport::build(&robot, &schedule, &closed_loop)?;
+
+    let write = report.feasible || args.allow_infeasible;
+    if write && (args.out.is_some() || !args.json) {
+        export(args, &schedule)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else if args.out.is_some() {
+        print!("{}", report.to_text());
+    } else {
+        eprint!("{}", report.to_text());
+    }
+    if !report.feasible && !args.allow_infeasible {
+        eprintln!("infeasible: nothing written (give --allow-infeasible to write it anyway)");
+        return Ok(ExitCode::from(1));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes the export to `--out` or stdout.
+fn export(args: &ScheduleArgs, schedule: &Schedule) -> anyhow::Result<()> {
+    let text = match args.format {
+        Format::Csv => schedule_to_csv(schedule),
+        Format::Mtn => schedule_to_motion(schedule, "polyroll")
+            .context("the .mtn export")?
+            .to_mtn_string(),
+        Format::Syncwrite => {
+            let dump = schedule_to_hex_dump(schedule)?;
+            if let Some(path) = &args.out {
+                std::fs::write(path, schedule_to_syncwrite_bytes(schedule)?)
+                    .with_context(|| format!("writing {}", path.display()))?;
+                let mut hex_path = path.clone().into_os_string();
+                hex_path.push(".txt");
+                std::fs::write(&hex_path, dump)
+                    .with_context(|| format!("writing {}", hex_path.to_string_lossy()))?;
+                return Ok(());
+            }
+            dump
+        }
+    };
+    match &args.out {
+        Some(path) => {
+            std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
+        }
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
 }

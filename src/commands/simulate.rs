@@ -20,9 +20,12 @@ pub struct SimulateArgs {
     /// Print the summary as one JSON object.
     #[arg(long)]
     pub json: bool,
-    /// Write trajectory.csv and summary.json to this folder.
+    /// Write trajectory.csv, trajectory.svg and summary.json to this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<std::path::PathBuf>,
+    /// Write a self-contained 3D replay (one HTML file; open it in a browser) to this file.
+    #[arg(long, value_name = "FILE.html")]
+    pub replay: Option<std::path::PathBuf>,
 }
 
 /// Runs the command.
@@ -36,7 +39,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     let config = source.load()?;
     let robot = Robot::build(&config)?;
-    let result = rollout::run(&robot, args.out.is_some())?;
+    let result = rollout::run(&robot, args.out.is_some() || args.replay.is_some())?;
     let s = &result.summary;
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
@@ -45,6 +48,24 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
             rollout::trajectory_csv(&result.trajectory),
         )?;
         std::fs::write(dir.join("summary.json"), serde_json::to_string_pretty(s)?)?;
+        let roll: Vec<f64> = result.trajectory.iter().map(|x| x.roll_angle_rad).collect();
+        let title = match &source.preset {
+            Some(p) => format!("trajectory: {p}"),
+            None => "trajectory".to_string(),
+        };
+        std::fs::write(
+            dir.join("trajectory.svg"),
+            crate::plots::trajectory_svg(&result.trajectory, &roll, &title)?,
+        )?;
+    }
+    if let Some(path) = &args.replay {
+        let title = match &source.preset {
+            Some(p) => format!("simulate: {p}"),
+            None => "simulate".to_string(),
+        };
+        let scene = crate::replay::scene_from_rollout(&robot, &result.trajectory, title);
+        std::fs::write(path, crate::replay::replay_html(&scene))
+            .with_context(|| format!("writing {}", path.display()))?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(s)?);

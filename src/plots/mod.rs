@@ -1,5 +1,10 @@
 //! SVG plots (plotters): one function per figure, each returning the SVG text.
 
 mod figure4;
+mod history;
+mod trajectory;
 
 pub use figure4::{Figure4, figure4_svg};
+pub use history::history_svg;
+pub use trajectory::trajectory_svg;
+pub mod validation;

@@ -90,3 +90,31 @@ pub fn single_value_inputs(config: &Config) -> Result<SingleValueInputs, ModelEr
     inputs.omega = d.omega;
     Ok(inputs)
 }
+
+/// A loadable configuration for the design `find_vars` decodes: the listing computes its
+/// geometry in l = 1 units, so every length of the unit-edge design (r_m, the ellipse centre and
+/// radii) is scaled by the real edge l; the frame is a solid prism of the listing's n, the drive
+/// absolute with the `body` suspension (rest point in the frame's coordinates, as the analysis
+/// assumes a frame that does not turn).
+pub fn find_vars_config(v: &super::faithful::FindVars) -> Result<Config, ModelError> {
+    let n = v.n.round().max(3.0) as usize;
+    let text = format!(
+        "[frame]\nshape = \"prism\"\nsides = {n}\nedge_length = {l}\nlength = 0.3\nmass = {mf}\n\
+         [ground]\nfriction = {mu}\n\
+         [mass]\nmass = {mm}\nradius = {rm}\nsuspension = \"body\"\n\
+         [drive]\nomega = {omega}\nr1 = {r1}\nr2 = {r2}\nphi = {phi}\noffset = [{px}, {py}]\n\
+         theta0 = 0.0\nstart_time = 0.0\n",
+        l = v.l,
+        mf = v.mf,
+        mu = v.mu,
+        mm = v.mm,
+        rm = v.rm * v.l,
+        omega = v.omega,
+        r1 = v.r[0] * v.l,
+        r2 = v.r[1] * v.l,
+        phi = v.phi,
+        px = v.po[0] * v.l,
+        py = v.po[1] * v.l,
+    );
+    crate::config::from_toml_str(&text, &[])
+}

@@ -1,0 +1,114 @@
+//! Genes of the robot objectives: each maps [0, 1] linearly onto one numeric configuration field
+//! within bounds (`path=lo:hi`, e.g. `drive.omega=6:15`).
+
+use crate::gene::GeneSpec;
+use polyroll_model::Config;
+use polyroll_model::config::MassValue;
+
+/// The configuration fields a gene can set, with their units.
+pub const GENE_PATHS: [(&str, &str); 14] = [
+    ("drive.omega", "rad/s"),
+    ("drive.r1", "m"),
+    ("drive.r2", "m"),
+    ("drive.phi", "rad"),
+    ("drive.offset_x", "m"),
+    ("drive.offset_z", "m"),
+    ("drive.theta0", "rad"),
+    ("mass.mass", "kg"),
+    ("mass.radius", "m"),
+    ("mass.damping", "N s/m"),
+    ("mass.stiffness", "N/m"),
+    ("frame.edge_length", "m"),
+    ("frame.mass", "kg"),
+    ("ground.friction", ""),
+];
+
+/// One gene: a configuration field and its bounds.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigGene {
+    /// The field, one of [`GENE_PATHS`].
+    pub path: String,
+    /// Lower bound, in the field's unit.
+    pub lo: f64,
+    /// Upper bound, in the field's unit.
+    pub hi: f64,
+}
+
+impl ConfigGene {
+    /// The gene as the optimizer's [`GeneSpec`].
+    pub fn spec(&self) -> GeneSpec {
+        let unit = GENE_PATHS
+            .iter()
+            .find(|(p, _)| *p == self.path)
+            .map(|(_, u)| *u)
+            .unwrap_or("");
+        GeneSpec::new(self.path.clone(), self.lo, self.hi, unit)
+    }
+
+    /// Writes `value` (in the field's unit) into `config`.
+    pub fn apply(&self, config: &mut Config, value: f64) -> Result<(), String> {
+        let need_drive = || format!("gene {} needs a [drive]", self.path);
+        let need_mass = || format!("gene {} needs a [mass]", self.path);
+        match self.path.as_str() {
+            "drive.omega" => config.drive.as_mut().ok_or_else(need_drive)?.omega = value,
+            "drive.r1" => config.drive.as_mut().ok_or_else(need_drive)?.r1 = value,
+            "drive.r2" => config.drive.as_mut().ok_or_else(need_drive)?.r2 = value,
+            "drive.phi" => config.drive.as_mut().ok_or_else(need_drive)?.phi = value,
+            "drive.offset_x" => config.drive.as_mut().ok_or_else(need_drive)?.offset[0] = value,
+            "drive.offset_z" => config.drive.as_mut().ok_or_else(need_drive)?.offset[1] = value,
+            "drive.theta0" => config.drive.as_mut().ok_or_else(need_drive)?.theta0 = value,
+            "mass.mass" => config.mass.as_mut().ok_or_else(need_mass)?.mass = value,
+            "mass.radius" => config.mass.as_mut().ok_or_else(need_mass)?.radius = value,
+            "mass.damping" => config.mass.as_mut().ok_or_else(need_mass)?.damping = value,
+            "mass.stiffness" => config.mass.as_mut().ok_or_else(need_mass)?.stiffness = Some(value),
+            "frame.edge_length" => config.frame.edge_length = value,
+            "frame.mass" => config.frame.mass = MassValue::Kg(value),
+            "ground.friction" => config.ground.friction = value,
+            other => return Err(format!("unknown gene field {other}")),
+        }
+        Ok(())
+    }
+}
+
+/// Parses `path=lo:hi[,path=lo:hi...]`.
+pub fn parse_genes(text: &str) -> Result<Vec<ConfigGene>, String> {
+    text.split(',')
+        .filter(|s| !s.trim().is_empty())
+        .map(|item| {
+            let (path, range) = item.split_once('=').ok_or_else(|| {
+                format!("--genes {item:?}: expected path=lo:hi, e.g. drive.omega=6:15")
+            })?;
+            let path = path.trim();
+            if !GENE_PATHS.iter().any(|(p, _)| *p == path) {
+                let known: Vec<&str> = GENE_PATHS.iter().map(|(p, _)| *p).collect();
+                return Err(format!(
+                    "--genes: unknown field {path:?}; allowed: {}",
+                    known.join(", ")
+                ));
+            }
+            let (lo, hi) = range
+                .split_once(':')
+                .and_then(|(a, b)| Some((a.trim().parse().ok()?, b.trim().parse().ok()?)))
+                .ok_or_else(|| format!("--genes {path}: bounds {range:?} are not lo:hi numbers"))?;
+            if !(f64::is_finite(lo) && f64::is_finite(hi) && lo <= hi) {
+                return Err(format!(
+                    "--genes {path}: bounds [{lo}, {hi}] must be finite, lo <= hi"
+                ));
+            }
+            Ok(ConfigGene {
+                path: path.to_string(),
+                lo,
+                hi,
+            })
+        })
+        .collect()
+}
+
+/// Default genes of the `sim` objective: the drive, and the suspension's damping.
+pub fn default_sim_genes() -> Vec<ConfigGene> {
+    parse_genes(
+        "drive.omega=6:15,drive.r1=0:0.16,drive.r2=-0.08:0.08,drive.phi=-0.8:0.8,\
+         drive.offset_x=-0.05:0.05,drive.offset_z=-0.05:0.05,mass.damping=0.5:10",
+    )
+    .expect("valid default genes")
+}

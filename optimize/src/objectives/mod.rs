@@ -1,0 +1,11 @@
+//! The robot's objectives: genes mapped onto configuration fields, scored by the report's
+//! analytical test (`analytic`), a rollout's rolling fitness (`sim`), or its worst case over
+//! friction, step size and mass scenarios (`robust`).
+
+mod analytic;
+mod genes;
+mod sim;
+
+pub use analytic::AnalyticObjective;
+pub use genes::{ConfigGene, GENE_PATHS, default_sim_genes, parse_genes};
+pub use sim::{SimObjective, SimScore};
