@@ -73,7 +73,7 @@ pub struct Summary {
     /// fit3 = -|2 pi x / (l n) - theta| / (2 pi) (revolutions).
     pub fitness_seed_eq12_exact_angle: f64,
     /// The project's rolling fitness: faces per minute forward, times (1 - min(slip, 1)),
-    /// minus 5 per big hop per minute, minus 20 if the mass left the frame.
+    /// minus 5 per big hop per minute; -20 if the mass left the frame (disqualified).
     pub fitness: f64,
     /// Fraction of steps whose contacts the fast path solved.
     pub fast_path_fraction: f64,
@@ -307,10 +307,12 @@ impl Metrics {
             + 0.2 * fit2
             + 0.6 * -(tau * along / (l * n) - self.roll).abs() / tau;
         let minutes = duration / 60.0;
-        let fitness = if minutes > 0.0 {
+        // A mass that leaves the frame disqualifies the design: it scores -20 whatever it rolled.
+        let fitness = if !self.contained {
+            -20.0
+        } else if minutes > 0.0 {
             self.faces_net as f64 / minutes * (1.0 - slip_ratio.min(1.0))
                 - 5.0 * self.hops_big as f64 / minutes
-                - if self.contained { 0.0 } else { 20.0 }
         } else {
             0.0
         };

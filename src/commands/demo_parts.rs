@@ -3,23 +3,97 @@
 
 use std::path::Path;
 
-/// 5. `polyroll validate --quick` (lands with the validation issue).
-pub fn validation(_out: &Path, summary: &mut Vec<(String, String)>) -> anyhow::Result<()> {
-    println!("\n5. validation against closed forms: see `polyroll validate` (pending)");
-    summary.push(("validation".into(), "pending".into()));
+/// Runs a subcommand's `run` with command-line words, as a user would type them.
+fn invoke<A: clap::Args>(
+    words: &[&str],
+    run: impl Fn(&A) -> anyhow::Result<std::process::ExitCode>,
+) -> anyhow::Result<std::process::ExitCode> {
+    #[derive(clap::Parser)]
+    struct Wrapper<A: clap::Args> {
+        #[command(flatten)]
+        args: A,
+    }
+    use clap::Parser;
+    let w = Wrapper::<A>::try_parse_from(std::iter::once("polyroll").chain(words.iter().copied()))?;
+    run(&w.args)
+}
+
+/// 5. `polyroll validate --quick`.
+pub fn validation(out: &Path, summary: &mut Vec<(String, String)>) -> anyhow::Result<()> {
+    println!("\n5. validation against closed forms: polyroll validate --quick");
+    let dir = out.join("validation");
+    let dir_s = dir.to_string_lossy().into_owned();
+    let code = invoke(&["--quick", "--out", &dir_s], super::validate::run)?;
+    let ok = code == std::process::ExitCode::SUCCESS;
+    summary.push((
+        "validate --quick (h = 1 ms)".into(),
+        if ok {
+            "all pass".into()
+        } else {
+            "FAILURES (see above)".into()
+        },
+    ));
     Ok(())
 }
 
-/// 6. A short optimizer run (lands with the optimize issue).
-pub fn optimizer(_out: &Path, _summary: &mut Vec<(String, String)>) -> anyhow::Result<()> {
-    let _ = crate::plots::history_svg;
+/// 6. A short optimizer run: the report's GA on its own analytical objective.
+pub fn optimizer(out: &Path, summary: &mut Vec<(String, String)>) -> anyhow::Result<()> {
+    println!(
+        "\n6. the report's GA on its analytical objective (200 / 40 breeders, 20 generations)"
+    );
+    let dir = out.join("optimize_analytic");
+    let dir_s = dir.to_string_lossy().into_owned();
+    invoke(
+        &[
+            "--objective",
+            "analytic",
+            "--method",
+            "ga",
+            "--generations",
+            "20",
+            "--population",
+            "200",
+            "--seed",
+            "1",
+            "--quiet",
+            "--out",
+            &dir_s,
+        ],
+        super::optimize::run,
+    )?;
+    summary.push((
+        "report GA, analytic objective".into(),
+        "history in optimize_analytic/history.svg".into(),
+    ));
     Ok(())
 }
 
-/// 7. The AX-12+ schedule for the prototype (lands with the hardware issue).
-pub fn schedule(_out: &Path, summary: &mut Vec<(String, String)>) -> anyhow::Result<()> {
-    println!("\n6. AX-12+ schedule for the prototype: see `polyroll schedule` (pending)");
-    summary.push(("AX-12+ schedule".into(), "pending".into()));
+/// 7. The AX-12+ schedule for the prototype, with its feasibility report.
+pub fn schedule(out: &Path, summary: &mut Vec<(String, String)>) -> anyhow::Result<()> {
+    println!("\n7. AX-12+ schedule for the prototype (the report's 2 poses at 2.25 Hz)");
+    let file = out.join("prototype_schedule.csv");
+    let file_s = file.to_string_lossy().into_owned();
+    let code = invoke(
+        &[
+            "--preset",
+            "prototype-icosahedron",
+            "--format",
+            "csv",
+            "--allow-infeasible",
+            "--no-closed-loop",
+            "--out",
+            &file_s,
+        ],
+        super::schedule::run,
+    )?;
+    summary.push((
+        "prototype AX-12+ schedule".into(),
+        if code == std::process::ExitCode::SUCCESS {
+            "written (see the feasibility report above)".into()
+        } else {
+            "failed".into()
+        },
+    ));
     Ok(())
 }
 

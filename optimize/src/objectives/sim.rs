@@ -1,6 +1,6 @@
 //! The `sim` and `robust` objectives: the project's rolling fitness of a rollout (net faces per
-//! minute forward, times one minus the slip ratio, minus 5 per hop above 1 cm per minute, minus
-//! 20 if the mass leaves the frame), for one configuration or as the worst case over the
+//! minute forward, times one minus the slip ratio, minus 5 per hop above 1 cm per minute; -20
+//! if the mass leaves the frame), for one configuration or as the worst case over the
 //! `[robust]` scenarios (every friction x step x moving-mass scale x frame-mass scale).
 
 use super::genes::ConfigGene;
