@@ -37,7 +37,16 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Verbosity as RUST_LOG says (e.g. RUST_LOG=info or RUST_LOG=polyroll=debug); quiet otherwise.
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("warn")),
+        )
+        .with_writer(std::io::stderr)
+        .init();
     let cli = Cli::parse();
+    tracing::debug!(?cli, "arguments");
     let result = match &cli.command {
         Command::Demo(a) => commands::demo::run(a),
         Command::Geometry(a) => commands::geometry::run(a),

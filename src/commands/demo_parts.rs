@@ -73,6 +73,10 @@ pub fn schedule(out: &Path, summary: &mut Vec<(String, String)>) -> anyhow::Resu
     println!("\n7. AX-12+ schedule for the prototype (the report's 2 poses at 2.25 Hz)");
     let file = out.join("prototype_schedule.csv");
     let file_s = file.to_string_lossy().into_owned();
+    let plot_s = out
+        .join("prototype_servos.svg")
+        .to_string_lossy()
+        .into_owned();
     let code = invoke(
         &[
             "--preset",
@@ -83,6 +87,8 @@ pub fn schedule(out: &Path, summary: &mut Vec<(String, String)>) -> anyhow::Resu
             "--no-closed-loop",
             "--out",
             &file_s,
+            "--plot",
+            &plot_s,
         ],
         super::schedule::run,
     )?;

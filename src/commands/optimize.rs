@@ -247,6 +247,13 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
                     record.generation, record.best, record.mean, rate
                 ));
             }
+            tracing::info!(
+                generation = record.generation,
+                best = record.best,
+                mean = record.mean,
+                evaluations = record.evaluations,
+                "generation"
+            );
             optimizer.checkpoint().save(&checkpoint_path)?;
         }
         Ok(())

@@ -76,6 +76,9 @@ pub struct ScheduleArgs {
     /// Write the export and exit 0 even if the servos are too slow for it.
     #[arg(long)]
     pub allow_infeasible: bool,
+    /// Also write the servo positions over one cycle and the speeds needed as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<std::path::PathBuf>,
     /// Skip the closed-loop rollouts (faster).
     #[arg(long)]
     pub no_closed_loop: bool,
@@ -155,6 +158,14 @@ pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
         ClosedLoop::Run
     };
     let report = ScheduleReport::build(&robot, &schedule, &closed_loop)?;
+    if let Some(path) = &args.plot {
+        let svg = crate::plots::servos_svg(
+            &schedule,
+            options.servo.speed_ceiling_units(),
+            "AX-12+ schedule: one cycle",
+        )?;
+        std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))?;
+    }
 
     let write = report.feasible || args.allow_infeasible;
     if write && (args.out.is_some() || !args.json) {

@@ -39,7 +39,18 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     let config = source.load()?;
     let robot = Robot::build(&config)?;
+    tracing::info!(
+        dt = config.sim.dt,
+        duration = config.sim.duration,
+        "rollout starts"
+    );
     let result = rollout::run(&robot, args.out.is_some() || args.replay.is_some())?;
+    tracing::info!(
+        wall_s = result.summary.wall_time_s,
+        steps = result.summary.steps,
+        fast_path = result.summary.fast_path_fraction,
+        "rollout done"
+    );
     let s = &result.summary;
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;

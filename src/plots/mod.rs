@@ -2,9 +2,11 @@
 
 mod figure4;
 mod history;
+mod servos;
 mod trajectory;
 
 pub use figure4::{Figure4, figure4_svg};
 pub use history::history_svg;
+pub use servos::servos_svg;
 pub use trajectory::trajectory_svg;
 pub mod validation;

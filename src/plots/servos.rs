@@ -1,0 +1,90 @@
+//! Servo positions over one cycle of a schedule, and the speed each move needs against the
+//! servo's ceiling.
+
+use plotters::prelude::*;
+use polyroll_hardware::Schedule;
+
+/// Renders the two panels as SVG text; `ceiling` in Moving Speed units.
+pub fn servos_svg(schedule: &Schedule, ceiling: f64, title: &str) -> anyhow::Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (top, bottom) = root.split_vertically(300);
+        let steps = schedule.steps();
+        let k = steps.len().max(1);
+        let period = schedule.period_s();
+        // One cycle, closed: the last point repeats the first at t = period.
+        let t_of = |j: usize| j as f64 * period / k as f64;
+        let mut c = ChartBuilder::on(&top)
+            .caption(title, ("sans-serif", 20))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..period.max(1e-9), 0.0..1023.0)?;
+        c.configure_mesh()
+            .x_desc("time in the cycle (s)")
+            .y_desc("goal position (ticks)")
+            .draw()?;
+        for i in 0..schedule.servo_count() {
+            let colour = Palette99::pick(i).to_rgba();
+            let pts: Vec<(f64, f64)> = (0..=k)
+                .map(|j| (t_of(j), steps[j % k].goals[i].get() as f64))
+                .collect();
+            c.draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))?
+                .label(format!("servo {}", schedule.servo_ids()[i].get()))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+            c.draw_series(pts.iter().map(|p| Circle::new(*p, 3, colour.filled())))?;
+        }
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        let need_max = steps
+            .iter()
+            .flat_map(|s| s.speed_needed_units.iter().copied())
+            .fold(ceiling, f64::max)
+            * 1.1;
+        let n = schedule.servo_count();
+        let mut c2 = ChartBuilder::on(&bottom)
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.5..(n as f64 + 0.5), 0.0..need_max)?;
+        c2.configure_mesh()
+            .x_desc("servo (index)")
+            .y_desc("Moving Speed (units)")
+            .draw()?;
+        let peak: Vec<f64> = (0..n)
+            .map(|i| {
+                steps
+                    .iter()
+                    .map(|s| s.speed_needed_units[i])
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        c2.draw_series(peak.iter().enumerate().map(|(i, p)| {
+            let x = i as f64 + 1.0;
+            let style = if *p > ceiling {
+                RED.filled()
+            } else {
+                BLUE.filled()
+            };
+            Rectangle::new([(x - 0.3, 0.0), (x + 0.3, *p)], style)
+        }))?
+        .label("peak speed needed (red: above the ceiling)")
+        .legend(|(x, y)| Rectangle::new([(x, y - 4), (x + 12, y + 4)], BLUE.filled()));
+        c2.draw_series(LineSeries::new(
+            vec![(0.5, ceiling), (n as f64 + 0.5, ceiling)],
+            BLACK.stroke_width(2),
+        ))?
+        .label(format!("ceiling {ceiling:.0} units"))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        c2.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+    }
+    Ok(svg)
+}
