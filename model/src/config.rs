@@ -395,14 +395,7 @@ impl Config {
     /// Range checks of every scalar (geometry-dependent consistency is checked at build time).
     pub fn validate(&self) -> Result<(), ModelError> {
         let f = &self.frame;
-        const SHAPES: [&str; 6] = [
-            "prism",
-            "tetrahedron",
-            "cube",
-            "octahedron",
-            "dodecahedron",
-            "icosahedron",
-        ];
+        const SHAPES: [&str; 6] = crate::frame::FrameShape::NAMES;
         if !SHAPES.contains(&f.shape.as_str()) {
             return Err(ModelError::range(
                 "frame.shape",

@@ -39,21 +39,6 @@ pub struct Robot {
     pub ground_normal: DVec3,
 }
 
-fn frame_shape(config: &Config) -> FrameShape {
-    let f = &config.frame;
-    match f.shape.as_str() {
-        "prism" => FrameShape::Prism {
-            sides: f.sides.unwrap_or(8),
-            length: f.length.unwrap_or(1.0),
-        },
-        "tetrahedron" => FrameShape::Tetrahedron,
-        "cube" => FrameShape::Cube,
-        "octahedron" => FrameShape::Octahedron,
-        "dodecahedron" => FrameShape::Dodecahedron,
-        _ => FrameShape::Icosahedron,
-    }
-}
-
 /// Absolute drive: (ellipse centre p0 [m], ellipse) from the configuration's encoding.
 /// `r_i` inradius, `r_m` mass radius, `sag` = m_m g / k (m).
 pub fn resolve_drive(
@@ -100,7 +85,8 @@ impl Robot {
     /// Builds the robot from a validated configuration.
     pub fn build(config: &Config) -> Result<Self, ModelError> {
         config.validate()?;
-        let shape = frame_shape(config);
+        let f0 = &config.frame;
+        let shape = FrameShape::from_name(&f0.shape, f0.sides, f0.length)?;
         let f = &config.frame;
         let geometry = FrameGeometry::new(&shape, f.edge_length)?;
         let frame_mass = match &f.mass {
