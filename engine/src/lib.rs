@@ -40,13 +40,14 @@ pub mod mass;
 pub mod math;
 pub mod model;
 pub mod scenes;
+pub mod scheme;
 pub mod shape;
 pub mod state;
 pub mod world;
 
 pub use body::{Body, BodyId, BodyKind, PrescribedMotion};
 pub use contact::{
-    Contact, ContactParams, ImpulseProblem, ImpulseSolver, PairKind, QpStatus, SolvePath,
+    Contact, ContactParams, ImpulseProblem, ImpulseSolver, PairKind, QpStatus, Refusal, SolvePath,
     SolveStats,
 };
 pub use error::{BuildError, StepError};
@@ -54,6 +55,7 @@ pub use force::{AnchorPoint, Attachment, ForceCallback, MovingPoint, Spring, Wre
 pub use inertia::principal_axes;
 pub use mass::MassProperties;
 pub use model::{Model, ModelBuilder, STANDARD_GRAVITY};
+pub use scheme::{Scheme, Stepping};
 pub use shape::{ConvexPolyhedron, Face, Shape};
 pub use state::{BodyState, ContactMemory, State};
-pub use world::{StageTimes, StepStats, Workspace, World};
+pub use world::{Energy, StageTimes, StepStats, Workspace, World};

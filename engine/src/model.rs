@@ -5,6 +5,7 @@ use crate::body::{Body, BodyId, BodyKind};
 use crate::contact::{CollisionPair, ContactParams, PairKind};
 use crate::error::{BuildError, check};
 use crate::force::{ForceCallback, Spring};
+use crate::scheme::Stepping;
 use crate::shape::Shape;
 use crate::state::{BodyState, State};
 use glam::DVec3;
@@ -22,6 +23,7 @@ pub struct Model {
     pub(crate) pairs: Vec<CollisionPair>,
     pub(crate) gravity: DVec3,
     pub(crate) contact: ContactParams,
+    pub(crate) stepping: Stepping,
 }
 
 impl std::fmt::Debug for Model {
@@ -33,6 +35,7 @@ impl std::fmt::Debug for Model {
             .field("pairs", &self.pairs)
             .field("gravity", &self.gravity)
             .field("contact", &self.contact)
+            .field("stepping", &self.stepping)
             .finish()
     }
 }
@@ -67,6 +70,19 @@ impl Model {
         self
     }
 
+    /// The time-stepping scheme and its parameters.
+    pub fn stepping(&self) -> &Stepping {
+        &self.stepping
+    }
+
+    /// The same model with another time-stepping scheme (validated by
+    /// [`Stepping::validate`] when built through [`ModelBuilder::stepping`]).
+    pub fn with_stepping(mut self, stepping: Stepping) -> Self {
+        debug_assert!(stepping.validate().is_ok());
+        self.stepping = stepping;
+        self
+    }
+
     /// The same model with one more force callback.
     pub fn with_callback(mut self, callback: Arc<dyn ForceCallback>) -> Self {
         self.callbacks.push(callback);
@@ -88,19 +104,27 @@ impl Model {
             .sum()
     }
 
-    /// Gravitational potential energy -m g . x of every movable body, in J.
+    /// Potential energy of gravity and of the model's springs, in J.
     pub fn potential_energy(&self, state: &State) -> f64 {
+        self.gravitational_energy(state) + self.spring_energy(state)
+    }
+
+    /// Gravitational potential energy -m g . x of every movable body, in J.
+    pub fn gravitational_energy(&self, state: &State) -> f64 {
         self.bodies
             .iter()
             .zip(&state.bodies)
             .filter(|(b, _)| b.is_movable())
             .map(|(b, s)| -b.mass * self.gravity.dot(s.position))
             .sum::<f64>()
-            + self
-                .springs
-                .iter()
-                .map(|sp| sp.potential_energy(state.time, state))
-                .sum::<f64>()
+    }
+
+    /// Elastic energy of the model's springs (not of force callbacks), in J.
+    pub fn spring_energy(&self, state: &State) -> f64 {
+        self.springs
+            .iter()
+            .map(|sp| sp.potential_energy(state.time, state))
+            .sum::<f64>()
     }
 
     /// World angular momentum of body `i` about its centre of mass, N m s.
@@ -134,6 +158,7 @@ impl ModelBuilder {
                 pairs: Vec::new(),
                 gravity: DVec3::new(0.0, 0.0, -STANDARD_GRAVITY),
                 contact: ContactParams::default(),
+                stepping: Stepping::default(),
             },
             initial: Vec::new(),
         }
@@ -142,6 +167,13 @@ impl ModelBuilder {
     /// Sets gravity, m/s^2, world frame.
     pub fn gravity(mut self, g: DVec3) -> Result<Self, BuildError> {
         self.model.gravity = check::finite_vec("gravity", g)?;
+        Ok(self)
+    }
+
+    /// Sets the time-stepping scheme and its parameters.
+    pub fn stepping(mut self, s: Stepping) -> Result<Self, BuildError> {
+        s.validate()?;
+        self.model.stepping = s;
         Ok(self)
     }
 

@@ -45,7 +45,7 @@ pub struct ContactMemory {
 }
 
 /// Everything that changes during a simulation.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, PartialEq, Default)]
 pub struct State {
     /// Simulated time, in s.
     pub time: f64,
@@ -55,6 +55,25 @@ pub struct State {
     pub bodies: Vec<BodyState>,
     /// Warm start of the contact solver.
     pub contacts: Vec<ContactMemory>,
+}
+
+impl Clone for State {
+    fn clone(&self) -> Self {
+        Self {
+            time: self.time,
+            step: self.step,
+            bodies: self.bodies.clone(),
+            contacts: self.contacts.clone(),
+        }
+    }
+
+    /// Reuses the buffers (the step restarts sub-steps from a saved state without allocating).
+    fn clone_from(&mut self, source: &Self) {
+        self.time = source.time;
+        self.step = source.step;
+        self.bodies.clone_from(&source.bodies);
+        self.contacts.clone_from(&source.contacts);
+    }
 }
 
 impl State {

@@ -1,44 +1,133 @@
 //! The world: a [`Model`], its [`State`] and a [`Workspace`], and the step.
+//!
+//! The step follows the model's [`crate::Scheme`]; the scheme's equations are in
+//! [`crate::scheme`]. Energy bookkeeping: every step reports the work of the contact impulses
+//! and of the force callbacks, so that (T + V) after minus before, less those works, is the
+//! integrator's own error ([`World::energy`], [`StepStats::contact_work`]).
 
 use crate::body::BodyKind;
-use crate::contact::{self, Contact, ContactRows, SolveStats};
+use crate::contact::{self, Contact, ContactRows, SolvePath, SolveStats};
 use crate::error::{BuildError, StepError};
 use crate::force::Wrench;
 use crate::integrate;
 use crate::model::Model;
+use crate::scheme::Scheme;
 use crate::state::{BodyState, ContactMemory, State};
 use glam::{DMat3, DQuat, DVec3};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Wall time of each stage of the last step, in ns.
+/// Wall time of each stage of the last step, in ns, summed over its sub-steps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct StageTimes {
     /// Stage 0: state check.
     pub check_ns: u64,
-    /// Stage 1: forces and free velocities.
+    /// Forces and free velocities.
     pub forces_ns: u64,
-    /// Stage 2: contact detection.
+    /// Contact detection.
     pub contacts_ns: u64,
-    /// Stage 3: assembly of J, N, r.
+    /// Assembly of J, N, r.
     pub assemble_ns: u64,
-    /// Stage 4: impulse solve.
+    /// Impulse solves.
     pub solve_ns: u64,
-    /// Stage 5: integration.
+    /// Drifts and kicks.
     pub integrate_ns: u64,
+    /// Impact localisation: the redone sub-steps and the impact solves.
+    pub impacts_ns: u64,
 }
 
 /// Diagnostics of one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StepStats {
-    /// Contact points this step.
+    /// Contact points of the last solve of the step.
     pub contacts: usize,
     /// Deepest penetration among them, in m (>= 0).
     pub max_penetration: f64,
-    /// The impulse solve: path, clarabel status and iterations, residuals.
+    /// The last impulse solve of the step; its `path` is the costliest path of the step
+    /// (clarabel if any solve of the step needed it).
     pub solve: SolveStats,
+    /// Impulse solves in the step (sub-steps with contact, trials and impacts included).
+    pub solves: u32,
+    /// Of those, solves that needed clarabel.
+    pub clarabel_solves: u32,
+    /// Of those, solves that the semismooth Newton iteration finished.
+    pub newton_solves: u32,
+    /// Fast-path refusals by condition, in the order of [`crate::contact::Refusal::ALL`].
+    pub refusals: [u32; 7],
+    /// Clarabel solves whose lagged-cone fixed point stopped before its tolerance.
+    pub not_converged: u32,
+    /// Largest cone violation over the step's solves, N s.
+    pub max_cone_violation: f64,
+    /// Largest complementarity |lambda_n w_n| over the step's solves, N s m/s.
+    pub max_complementarity: f64,
+    /// Impacts localised inside the step.
+    pub impacts: u32,
+    /// Sub-steps integrated, including trials that were redone.
+    pub substeps: u32,
+    /// Work of the contact impulses on the bodies in this step, J (<= 0 without restitution).
+    pub contact_work: f64,
+    /// Of which the localised impacts, J.
+    pub impact_work: f64,
+    /// Work of the force callbacks' wrenches on the bodies in this step, J.
+    pub applied_work: f64,
+    /// Kinetic energy just before and just after the last localised impact of the step, J
+    /// (zero without one): for a body turning about an edge, w+/w- = sqrt(after / before).
+    pub impact_kinetic: [f64; 2],
     /// Stage timers.
     pub times: StageTimes,
+}
+
+impl StepStats {
+    fn add_solve(&mut self, s: &SolveStats, contacts: &[Contact]) {
+        self.solves += 1;
+        match s.path {
+            SolvePath::Clarabel => self.clarabel_solves += 1,
+            SolvePath::Newton => self.newton_solves += 1,
+            _ => {}
+        }
+        if !s.fixed_point_converged && s.path == SolvePath::Clarabel {
+            self.not_converged += 1;
+        }
+        if let Some(r) = s.fast_path_refusal {
+            self.refusals[r as usize] += 1;
+        }
+        self.max_cone_violation = self.max_cone_violation.max(s.cone_violation);
+        self.max_complementarity = self.max_complementarity.max(s.complementarity);
+        // The costliest path of the step: clarabel > Newton > fast path > no contact.
+        let rank = |p: SolvePath| match p {
+            SolvePath::NoContact => 0,
+            SolvePath::FastPath => 1,
+            SolvePath::Newton => 2,
+            SolvePath::Clarabel => 3,
+        };
+        let path = if rank(self.solve.path) > rank(s.path) {
+            self.solve.path
+        } else {
+            s.path
+        };
+        self.solve = SolveStats { path, ..*s };
+        self.contacts = contacts.len();
+        self.max_penetration = contacts.iter().fold(0.0f64, |a, c| a.max(-c.gap));
+    }
+}
+
+/// Mechanical energy of a state, J.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Energy {
+    /// Kinetic, 1/2 m v^2 + 1/2 w . I_w w summed over the bodies.
+    pub kinetic: f64,
+    /// Gravitational, -m g . x summed over the bodies.
+    pub gravity: f64,
+    /// Elastic, of the model's springs (force callbacks are not counted: their work is
+    /// [`StepStats::applied_work`]).
+    pub spring: f64,
+}
+
+impl Energy {
+    /// kinetic + gravity + spring, J.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.gravity + self.spring
+    }
 }
 
 /// Scratch memory of the step, allocated once and reused (no allocation in `step` after the
@@ -46,26 +135,36 @@ pub struct StepStats {
 #[derive(Default)]
 pub struct Workspace {
     wrenches: Vec<Wrench>,
+    applied: Vec<Wrench>,
     inv_inertia_world: Vec<DMat3>,
     inv_mass: Vec<f64>,
     positions: Vec<DVec3>,
     v_free: Vec<DVec3>,
     w_free: Vec<DVec3>,
-    next: Vec<BodyState>,
     contacts: Vec<Contact>,
     rows: Vec<ContactRows>,
     n_mat: Vec<f64>,
     r: Vec<f64>,
+    /// Free normal velocity of each contact (before its impulse), m/s.
+    u_free: Vec<f64>,
     lambda: Vec<f64>,
     solve: contact::solve::SolveScratch,
+    /// Per body: impulse-weighted sum of its sticking contact points (m N s) and the weight.
+    pivot_sum: Vec<DVec3>,
+    pivot_weight: Vec<f64>,
+    /// Features found closing inside the current sub-step.
+    closing: Vec<u64>,
+    /// The state at the start of the step, and of the current sub-step.
+    step_start: State,
+    sub_start: State,
 }
 
 impl Workspace {
-    /// The contacts of the last step.
+    /// The contacts of the last solve.
     pub fn contacts(&self) -> &[Contact] {
         &self.contacts
     }
-    /// The impulses of the last step (normal, t1, t2 per contact), N s.
+    /// The impulses of the last solve (normal, t1, t2 per contact), N s.
     pub fn impulses(&self) -> &[f64] {
         &self.lambda
     }
@@ -77,6 +176,12 @@ pub struct World {
     state: State,
     workspace: Workspace,
     stats: StepStats,
+    step_impulse: f64,
+    sub_start_works: [f64; 3],
+    /// While localising an impact: leave `workspace.closing` out of the contacts.
+    excluding: bool,
+    /// The length h of the step being taken, s.
+    step_length: f64,
 }
 
 #[inline]
@@ -85,6 +190,12 @@ fn elapsed_ns(t: &mut Instant) -> u64 {
     let ns = (now - *t).as_nanos() as u64;
     *t = now;
     ns
+}
+
+/// The earliest feature that closed inside a sub-step: its gap at the sub-step's start, m.
+#[derive(Debug, Clone, Copy)]
+struct Closing {
+    gap_start: f64,
 }
 
 impl World {
@@ -103,17 +214,25 @@ impl World {
         let mut ws = Workspace::default();
         let nb = model.bodies.len();
         ws.wrenches.resize(nb, Wrench::default());
+        ws.applied.resize(nb, Wrench::default());
         ws.inv_inertia_world.resize(nb, DMat3::ZERO);
         ws.inv_mass = model.bodies.iter().map(|b| b.inv_mass).collect();
         ws.positions.resize(nb, DVec3::ZERO);
         ws.v_free.resize(nb, DVec3::ZERO);
         ws.w_free.resize(nb, DVec3::ZERO);
-        ws.next = state.bodies.clone();
+        ws.pivot_sum.resize(nb, DVec3::ZERO);
+        ws.pivot_weight.resize(nb, 0.0);
+        ws.step_start = state.clone();
+        ws.sub_start = state.clone();
         Ok(Self {
             model,
             state,
             workspace: ws,
             stats: StepStats::default(),
+            step_impulse: 0.0,
+            sub_start_works: [0.0; 3],
+            excluding: false,
+            step_length: 0.0,
         })
     }
 
@@ -149,7 +268,23 @@ impl World {
         &self.stats
     }
 
-    /// The impulse problem the last step solved (for benchmarks and solver studies).
+    /// The sum of the normal contact impulses of the last step over all its solves, N s: the
+    /// impulse the ground gave in the step (weight h m g while resting, more at an impact).
+    pub fn step_normal_impulse(&self) -> f64 {
+        self.step_impulse
+    }
+
+    /// Mechanical energy of the current state.
+    pub fn energy(&self) -> Energy {
+        Energy {
+            kinetic: self.model.kinetic_energy(&self.state),
+            gravity: self.model.gravitational_energy(&self.state),
+            spring: self.model.spring_energy(&self.state),
+        }
+    }
+
+    /// The impulse problem the last solve of the last step solved (for benchmarks and solver
+    /// studies).
     pub fn impulse_problem(&self) -> contact::ImpulseProblem {
         contact::ImpulseProblem {
             delassus: self.workspace.n_mat.clone(),
@@ -160,43 +295,44 @@ impl World {
 
     /// Advances the state by `h` seconds. On error the state is left as it was.
     ///
-    /// The stages, in order:
-    /// 0. check      (state) => ok, or the non-finite body
-    /// 1. forces     (state, t) => wrenches, free velocities v*, w* (gravity, springs,
-    ///    callbacks, implicit gyroscopic term)
-    /// 2. contacts   (poses, v*) => contact points, normals, gaps, feature ids
-    /// 3. assemble   (contacts, M^-1, v*) => J, N = J M^-1 J^T, r = J v* + c
-    /// 4. solve      (N + R, r, mu, warm start) => lambda (fast path, else clarabel)
-    /// 5. integrate  (v*, lambda) => v+ = v* + M^-1 J^T lambda, x+ = x + h v+, q+ = exp(h w+/2) q
-    /// 6. statistics (solver, residuals, contacts, penetration, stage times)
+    /// The stages, in order (the scheme's equations: [`crate::scheme`]):
+    /// 0. check       (state) => ok, or the non-finite body
+    /// 1. sub-step    (state, s) => state after s, by the model's scheme:
+    ///    midpoint: drift s/2 | forces | contacts | assemble | solve | kick | drift s/2
+    ///    euler:    forces | contacts | assemble | solve | kick | drift s
+    ///    where
+    ///    - drift    (x, q, v, w; sticking contacts) => pivot turn or free motion
+    ///    - forces   (state, t) => wrenches, free velocities v*, w*
+    ///    - contacts (poses, v*) => contact points, normals, gaps, feature ids
+    ///    - assemble (contacts, M^-1, v*) => J, N = J M^-1 J^T, r = J v* + c
+    ///    - solve    (N + R, r, mu, warm start) => lambda (fast path, else clarabel)
+    ///    - kick     (v*, lambda) => v+ = v* + M^-1 J^T lambda
+    /// 2. impacts     (midpoint) if a feature closed inside the sub-step: redo it up to the
+    ///    instant t* its gap closes (secant), solve the impact there (velocity jump), and
+    ///    sub-step the rest of the step from t* (back to 1)
+    /// 3. statistics  (solves, residuals, contacts, penetration, works, stage times)
     pub fn step(&mut self, h: f64) -> Result<&StepStats, StepError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(StepError::BadTimeStep(h));
         }
         let mut clock = Instant::now();
-        let mut times = StageTimes::default();
+        self.stats = StepStats::default();
+        self.step_impulse = 0.0;
         self.check_state()?;
-        times.check_ns = elapsed_ns(&mut clock);
-        self.forces(h)?;
-        times.forces_ns = elapsed_ns(&mut clock);
-        self.detect_contacts(h);
-        times.contacts_ns = elapsed_ns(&mut clock);
-        self.assemble(h);
-        times.assemble_ns = elapsed_ns(&mut clock);
-        let solve = self.solve()?;
-        times.solve_ns = elapsed_ns(&mut clock);
-        self.integrate(h)?;
-        times.integrate_ns = elapsed_ns(&mut clock);
-        self.stats = StepStats {
-            contacts: self.workspace.contacts.len(),
-            max_penetration: self
-                .workspace
-                .contacts
-                .iter()
-                .fold(0.0f64, |a, c| a.max(-c.gap)),
-            solve,
-            times,
+        self.stats.times.check_ns = elapsed_ns(&mut clock);
+        self.workspace.step_start.clone_from(&self.state);
+        self.step_length = h;
+        let (t0, step) = (self.state.time, self.state.step);
+        let result = match self.model.stepping.scheme {
+            Scheme::Euler => self.euler_substep(h),
+            Scheme::Midpoint => self.midpoint_step(h),
         };
+        if let Err(e) = result {
+            self.state.clone_from(&self.workspace.step_start);
+            return Err(e);
+        }
+        self.state.time = t0 + h;
+        self.state.step = step + 1;
         Ok(&self.stats)
     }
 
@@ -208,10 +344,104 @@ impl World {
         Ok(())
     }
 
+    /// Stages 1-2 of the midpoint scheme: sub-steps to t0 + h with localised impacts.
+    fn midpoint_step(&mut self, h: f64) -> Result<(), StepError> {
+        let t_end = self.state.time + h;
+        let stepping = self.model.stepping.clone();
+        let mut impacts = 0;
+        loop {
+            let s = t_end - self.state.time;
+            if s <= 1e-12 * h {
+                return Ok(());
+            }
+            self.workspace.sub_start.clone_from(&self.state);
+            self.sub_start_works = self.works();
+            self.midpoint_substep(s)?;
+            if !stepping.localize_impacts || impacts >= stepping.max_impacts_per_step {
+                return Ok(());
+            }
+            let Some(closing) = self.closing_features(s) else {
+                return Ok(());
+            };
+            let mut clock = Instant::now();
+            let closes = self.localize(closing, s)?;
+            if closes {
+                self.impact()?;
+                impacts += 1;
+                self.stats.impacts += 1;
+            }
+            self.stats.times.impacts_ns += elapsed_ns(&mut clock);
+            if !closes {
+                return Ok(());
+            }
+        }
+    }
+
+    /// One midpoint sub-step of `s` seconds from the current state.
+    fn midpoint_substep(&mut self, s: f64) -> Result<(), StepError> {
+        let mut clock = Instant::now();
+        let t0 = self.state.time;
+        self.stats.substeps += 1;
+        self.pivots_from_memory();
+        self.drift(0.5 * s, t0 + 0.5 * s);
+        self.stats.times.integrate_ns += elapsed_ns(&mut clock);
+        self.forces(s, t0 + 0.5 * s, false)?;
+        self.stats.times.forces_ns += elapsed_ns(&mut clock);
+        self.detect_contacts(s);
+        self.stats.times.contacts_ns += elapsed_ns(&mut clock);
+        self.assemble(0.5 * s);
+        self.stats.times.assemble_ns += elapsed_ns(&mut clock);
+        self.solve()?;
+        self.stats.times.solve_ns += elapsed_ns(&mut clock);
+        self.kick(s);
+        self.pivots_from_solve();
+        self.drift(0.5 * s, t0 + s);
+        self.state.time = t0 + s;
+        self.remember_impulses();
+        self.check_after()?;
+        self.stats.times.integrate_ns += elapsed_ns(&mut clock);
+        Ok(())
+    }
+
+    /// The first-order velocity-level step: forces at the start, the impulse at the start
+    /// configuration, x+ = x + h v+, q+ = exp(h w+ / 2) q.
+    fn euler_substep(&mut self, h: f64) -> Result<(), StepError> {
+        let mut clock = Instant::now();
+        let t0 = self.state.time;
+        self.stats.substeps += 1;
+        self.forces(h, t0, true)?;
+        self.stats.times.forces_ns += elapsed_ns(&mut clock);
+        self.detect_contacts(h);
+        self.stats.times.contacts_ns += elapsed_ns(&mut clock);
+        self.assemble(h);
+        self.stats.times.assemble_ns += elapsed_ns(&mut clock);
+        self.solve()?;
+        self.stats.times.solve_ns += elapsed_ns(&mut clock);
+        self.kick(h);
+        let model = &*self.model;
+        for (b, s) in model.bodies.iter().zip(self.state.bodies.iter_mut()) {
+            match b.kind {
+                BodyKind::Dynamic => {
+                    s.position += h * s.velocity;
+                    s.orientation =
+                        integrate::advance_orientation(s.orientation, s.angular_velocity, h);
+                }
+                BodyKind::PointMass => s.position += h * s.velocity,
+                BodyKind::Static => {}
+                BodyKind::Kinematic => set_prescribed(b, s, t0 + h),
+            }
+        }
+        self.state.time = t0 + h;
+        self.remember_impulses();
+        self.check_after()?;
+        self.stats.times.integrate_ns += elapsed_ns(&mut clock);
+        Ok(())
+    }
+
     fn non_finite(&self, body: usize, quantity: &'static str) -> StepError {
         StepError::NonFinite {
-            step: self.state.step,
-            time: self.state.time,
+            step: self.workspace.step_start.step,
+            time: self.workspace.step_start.time,
             body: format!("{} '{}'", body, self.model.bodies[body].name),
             quantity,
         }
@@ -220,40 +450,58 @@ impl World {
     /// Stage 0: (state) => ok | the first non-finite body.
     fn check_state(&self) -> Result<(), StepError> {
         for (i, b) in self.state.bodies.iter().enumerate() {
-            if !b.position.is_finite() {
-                return Err(self.non_finite(i, "position"));
-            }
-            if !b.orientation.is_finite() {
-                return Err(self.non_finite(i, "orientation"));
-            }
-            if !b.velocity.is_finite() {
-                return Err(self.non_finite(i, "velocity"));
-            }
-            if !b.angular_velocity.is_finite() {
-                return Err(self.non_finite(i, "angular velocity"));
+            let bad = if !b.position.is_finite() {
+                "position"
+            } else if !b.orientation.is_finite() {
+                "orientation"
+            } else if !b.velocity.is_finite() {
+                "velocity"
+            } else if !b.angular_velocity.is_finite() {
+                "angular velocity"
+            } else {
+                continue;
+            };
+            return Err(StepError::NonFinite {
+                step: self.state.step,
+                time: self.state.time,
+                body: format!("{} '{}'", i, self.model.bodies[i].name),
+                quantity: bad,
+            });
+        }
+        Ok(())
+    }
+
+    /// After a sub-step: every body finite, or the error naming the first that is not.
+    fn check_after(&self) -> Result<(), StepError> {
+        for (i, n) in self.state.bodies.iter().enumerate() {
+            if !(n.position.is_finite()
+                && n.orientation.is_finite()
+                && n.velocity.is_finite()
+                && n.angular_velocity.is_finite())
+            {
+                return Err(StepError::NonFinite {
+                    step: self.workspace.step_start.step,
+                    time: self.workspace.step_start.time,
+                    body: format!("{} '{}' (after integration)", i, self.model.bodies[i].name),
+                    quantity: "state",
+                });
             }
         }
         Ok(())
     }
 
-    /// Stage 1: (state, t) => wrenches, v*, w*, world inverse inertias.
-    fn forces(&mut self, h: f64) -> Result<(), StepError> {
-        let t = self.state.time;
+    /// Forces: (state at time t, sub-step s) => wrenches, v*, w*, world inverse inertias.
+    /// Midpoint: v* = v + s F/m, w* = w + s I_w^-1 tau (the gyroscopic term is in the drifts).
+    /// Euler: the same with the implicit gyroscopic update of [`integrate`].
+    fn forces(&mut self, s: f64, t: f64, euler: bool) -> Result<(), StepError> {
         let model = &*self.model;
         let ws = &mut self.workspace;
-        // Kinematic bodies take their prescribed pose and velocity at t.
-        for (b, s) in model.bodies.iter().zip(self.state.bodies.iter_mut()) {
-            if let Some(m) = &b.prescribed {
-                let (x, q, v, w) = m.at(t);
-                *s = BodyState {
-                    position: x,
-                    orientation: q.normalize(),
-                    velocity: v,
-                    angular_velocity: w,
-                };
+        for (b, st) in model.bodies.iter().zip(self.state.bodies.iter_mut()) {
+            if b.kind == BodyKind::Kinematic {
+                set_prescribed(b, st, t);
             }
         }
-        for (i, (b, s)) in model.bodies.iter().zip(&self.state.bodies).enumerate() {
+        for (i, (b, st)) in model.bodies.iter().zip(&self.state.bodies).enumerate() {
             ws.wrenches[i] = Wrench {
                 force: if b.is_movable() {
                     model.gravity * b.mass
@@ -262,9 +510,10 @@ impl World {
                 },
                 torque: DVec3::ZERO,
             };
-            ws.positions[i] = s.position;
+            ws.applied[i] = Wrench::default();
+            ws.positions[i] = st.position;
             ws.inv_inertia_world[i] = if b.kind == BodyKind::Dynamic {
-                integrate::world_inverse_inertia(s.orientation, b.inv_inertia)
+                integrate::world_inverse_inertia(st.orientation, b.inv_inertia)
             } else {
                 DMat3::ZERO
             };
@@ -279,27 +528,34 @@ impl World {
             }
         }
         for cb in &model.callbacks {
-            cb.apply(t, &self.state, &mut ws.wrenches);
+            cb.apply(t, &self.state, &mut ws.applied);
         }
-        for (i, (b, s)) in model.bodies.iter().zip(&self.state.bodies).enumerate() {
+        for (i, (b, st)) in model.bodies.iter().zip(&self.state.bodies).enumerate() {
+            let ap = ws.applied[i];
+            ws.wrenches[i].force += ap.force;
+            ws.wrenches[i].torque += ap.torque;
             let wr = ws.wrenches[i];
             if !wr.force.is_finite() || !wr.torque.is_finite() {
-                return Err(self.non_finite_force(i));
+                return Err(self.non_finite(i, "force"));
             }
             match b.kind {
                 BodyKind::Dynamic => {
-                    ws.v_free[i] = s.velocity + wr.force * (h * b.inv_mass);
-                    let r = DMat3::from_quat(s.orientation);
-                    let l = r * b.inertia * r.transpose() * s.angular_velocity + wr.torque * h;
-                    ws.w_free[i] = integrate::implicit_gyroscopic(
-                        ws.inv_inertia_world[i],
-                        l,
-                        s.angular_velocity,
-                        h,
-                    );
+                    ws.v_free[i] = st.velocity + wr.force * (s * b.inv_mass);
+                    ws.w_free[i] = if euler {
+                        let r = DMat3::from_quat(st.orientation);
+                        let l = r * b.inertia * r.transpose() * st.angular_velocity + wr.torque * s;
+                        integrate::implicit_gyroscopic(
+                            ws.inv_inertia_world[i],
+                            l,
+                            st.angular_velocity,
+                            s,
+                        )
+                    } else {
+                        st.angular_velocity + ws.inv_inertia_world[i] * (wr.torque * s)
+                    };
                 }
                 BodyKind::PointMass => {
-                    ws.v_free[i] = s.velocity + wr.force * (h * b.inv_mass);
+                    ws.v_free[i] = st.velocity + wr.force * (s * b.inv_mass);
                     ws.w_free[i] = DVec3::ZERO;
                 }
                 BodyKind::Static => {
@@ -307,20 +563,16 @@ impl World {
                     ws.w_free[i] = DVec3::ZERO;
                 }
                 BodyKind::Kinematic => {
-                    ws.v_free[i] = s.velocity;
-                    ws.w_free[i] = s.angular_velocity;
+                    ws.v_free[i] = st.velocity;
+                    ws.w_free[i] = st.angular_velocity;
                 }
             }
         }
         Ok(())
     }
 
-    fn non_finite_force(&self, body: usize) -> StepError {
-        self.non_finite(body, "force")
-    }
-
-    /// Stage 2: (poses, v*) => contacts.
-    fn detect_contacts(&mut self, h: f64) {
+    /// Contacts: (poses, v*) => contacts (margin grown by the approach over `s`).
+    fn detect_contacts(&mut self, s: f64) {
         let ws = &mut self.workspace;
         contact::detect::detect(
             &self.model.pairs,
@@ -328,14 +580,20 @@ impl World {
             &self.state,
             &ws.v_free,
             &ws.w_free,
-            h,
+            s,
             self.model.contact.margin,
             &mut ws.contacts,
         );
+        if self.excluding {
+            let closing = &ws.closing;
+            ws.contacts.retain(|c| !closing.contains(&c.feature));
+        }
     }
 
-    /// Stage 3: (contacts, M^-1, v*) => rows, N, r.
-    fn assemble(&mut self, h: f64) {
+    /// Assemble: (contacts, M^-1, v*) => rows, N, r; the gap term c_n = phi / `closing` lets
+    /// an open contact close within the time left before positions are next read.
+    fn assemble(&mut self, closing: f64) {
+        let push_out_time = self.step_length;
         let ws = &mut self.workspace;
         contact::assemble::assemble(
             &ws.contacts,
@@ -344,18 +602,20 @@ impl World {
             &ws.inv_inertia_world,
             &ws.v_free,
             &ws.w_free,
-            h,
+            closing,
+            push_out_time,
             &self.model.contact,
             &mut ws.rows,
             &mut ws.n_mat,
             &mut ws.r,
+            &mut ws.u_free,
         );
     }
 
-    /// Stage 4: (N, r, warm start) => lambda.
-    fn solve(&mut self) -> Result<SolveStats, StepError> {
+    /// Solve: (N, r, warm start) => lambda, counted in the step statistics.
+    fn solve(&mut self) -> Result<(), StepError> {
         let ws = &mut self.workspace;
-        contact::solve::solve(
+        let solve = contact::solve::solve(
             &ws.n_mat,
             &ws.r,
             &ws.contacts,
@@ -365,71 +625,125 @@ impl World {
             &mut ws.lambda,
         )
         .map_err(|(status, iterations)| StepError::ContactSolve {
-            step: self.state.step,
+            step: ws.step_start.step,
             time: self.state.time,
             status,
             contacts: ws.contacts.len(),
             iterations,
-        })
+        })?;
+        if !ws.contacts.is_empty() {
+            self.stats.add_solve(&solve, &ws.contacts);
+            self.step_impulse += ws.lambda.iter().step_by(3).sum::<f64>();
+        }
+        Ok(())
     }
 
-    /// Stage 5: (v*, lambda) => v+, x+, q+; commits the state if everything is finite.
-    fn integrate(&mut self, h: f64) -> Result<(), StepError> {
+    /// Kick: (v*, lambda) => v+ = v* + M^-1 J^T lambda written to the state. The kick changes
+    /// the kinetic energy by exactly (s F + J^T lambda) . (v + v+)/2 (v before the kick), so
+    /// the impulses do the work lambda . (u + u+)/2 with u = J v, and the callbacks
+    /// s F_cb . (v + v+)/2: zero for a sticking pivot, 1/2 lambda_n u_n < 0 for a plastic
+    /// impact.
+    fn kick(&mut self, s: f64) {
         let model = &*self.model;
         let ws = &mut self.workspace;
-        contact::assemble::apply_impulses(
-            &ws.contacts,
-            &ws.rows,
-            &ws.lambda,
-            &mut ws.v_free,
-            &mut ws.w_free,
-        );
-        let t_next = self.state.time + h;
-        for (i, (b, s)) in model.bodies.iter().zip(&self.state.bodies).enumerate() {
-            let n = &mut ws.next[i];
+        if !ws.contacts.is_empty() {
+            contact::assemble::apply_impulses(
+                &ws.contacts,
+                &ws.rows,
+                &ws.lambda,
+                &mut ws.v_free,
+                &mut ws.w_free,
+            );
+        }
+        let bodies = &self.state.bodies;
+        let mean = |i: usize| -> (DVec3, DVec3) {
+            (
+                0.5 * (bodies[i].velocity + ws.v_free[i]),
+                0.5 * (bodies[i].angular_velocity + ws.w_free[i]),
+            )
+        };
+        let mut contact_work = 0.0;
+        for (k, c) in ws.contacts.iter().enumerate() {
+            let (va, wa) = mean(c.body_a);
+            let (vb, wb) = mean(c.body_b);
+            let du = va + wa.cross(c.point - ws.positions[c.body_a])
+                - vb
+                - wb.cross(c.point - ws.positions[c.body_b]);
+            contact_work += ws.lambda[3 * k] * du.dot(c.normal)
+                + ws.lambda[3 * k + 1] * du.dot(c.tangents[0])
+                + ws.lambda[3 * k + 2] * du.dot(c.tangents[1]);
+        }
+        let mut applied_work = 0.0;
+        for (i, b) in model.bodies.iter().enumerate() {
+            if b.is_movable() && s > 0.0 {
+                let (v, w) = mean(i);
+                applied_work += s * (ws.applied[i].force.dot(v) + ws.applied[i].torque.dot(w));
+            }
+        }
+        self.stats.contact_work += contact_work;
+        self.stats.applied_work += applied_work;
+        for (i, (b, st)) in model
+            .bodies
+            .iter()
+            .zip(self.state.bodies.iter_mut())
+            .enumerate()
+        {
+            if b.is_movable() {
+                st.velocity = ws.v_free[i];
+                st.angular_velocity = ws.w_free[i];
+            }
+        }
+    }
+
+    /// Drift: every body moves for `s` seconds with its velocity held, to time `t`: a body
+    /// with a pivot turns about it, any other translates and turns freely.
+    fn drift(&mut self, s: f64, t: f64) {
+        let model = &*self.model;
+        let ws = &self.workspace;
+        for (i, (b, st)) in model
+            .bodies
+            .iter()
+            .zip(self.state.bodies.iter_mut())
+            .enumerate()
+        {
             match b.kind {
                 BodyKind::Dynamic => {
-                    n.velocity = ws.v_free[i];
-                    n.angular_velocity = ws.w_free[i];
-                    n.position = s.position + h * n.velocity;
-                    n.orientation =
-                        integrate::advance_orientation(s.orientation, n.angular_velocity, h);
+                    if ws.pivot_weight[i] > 0.0 {
+                        let p = ws.pivot_sum[i] / ws.pivot_weight[i];
+                        let (x, q, v) = integrate::turn_about(
+                            p,
+                            st.position,
+                            st.orientation,
+                            st.velocity,
+                            st.angular_velocity,
+                            s,
+                        );
+                        st.position = x;
+                        st.orientation = q;
+                        st.velocity = v;
+                        continue;
+                    }
+                    st.position += s * st.velocity;
+                    let (q, w) = integrate::free_rotation(
+                        st.orientation,
+                        st.angular_velocity,
+                        b.inertia,
+                        b.inv_inertia,
+                        s,
+                    );
+                    st.orientation = q;
+                    st.angular_velocity = w;
                 }
-                BodyKind::PointMass => {
-                    n.velocity = ws.v_free[i];
-                    n.angular_velocity = DVec3::ZERO;
-                    n.position = s.position + h * n.velocity;
-                    n.orientation = DQuat::IDENTITY;
-                }
-                BodyKind::Static => *n = *s,
-                BodyKind::Kinematic => {
-                    let (x, q, v, w) = b.prescribed.as_ref().map(|m| m.at(t_next)).unwrap_or((
-                        s.position,
-                        s.orientation,
-                        s.velocity,
-                        s.angular_velocity,
-                    ));
-                    *n = BodyState {
-                        position: x,
-                        orientation: q.normalize(),
-                        velocity: v,
-                        angular_velocity: w,
-                    };
-                }
+                BodyKind::PointMass => st.position += s * st.velocity,
+                BodyKind::Static => {}
+                BodyKind::Kinematic => set_prescribed(b, st, t),
             }
         }
-        for (i, n) in ws.next.iter().enumerate() {
-            if !(n.position.is_finite()
-                && n.orientation.is_finite()
-                && n.velocity.is_finite()
-                && n.angular_velocity.is_finite())
-            {
-                return Err(self.non_finite_after(i));
-            }
-        }
-        self.state.bodies.copy_from_slice(&ws.next);
-        self.state.time = t_next;
-        self.state.step += 1;
+    }
+
+    /// Stores the last solve's impulses as the warm start (and pivot record) of the next.
+    fn remember_impulses(&mut self) {
+        let ws = &self.workspace;
         self.state.contacts.clear();
         self.state
             .contacts
@@ -437,18 +751,241 @@ impl World {
                 feature: c.feature,
                 impulse: [ws.lambda[3 * i], ws.lambda[3 * i + 1], ws.lambda[3 * i + 2]],
             }));
-        Ok(())
     }
 
-    fn non_finite_after(&self, body: usize) -> StepError {
-        StepError::NonFinite {
-            step: self.state.step,
-            time: self.state.time,
-            body: format!(
-                "{} '{}' (after integration)",
-                body, self.model.bodies[body].name
-            ),
-            quantity: "state",
+    /// Pivots from the contact memory: for each dynamic body, the impulse-weighted centre of
+    /// its contacts that stuck (lambda_n > 0, strictly inside the cone) on a static body, at
+    /// their positions in the current state.
+    fn pivots_from_memory(&mut self) {
+        let model = &*self.model;
+        let ws = &mut self.workspace;
+        ws.pivot_sum.iter_mut().for_each(|p| *p = DVec3::ZERO);
+        ws.pivot_weight.iter_mut().for_each(|w| *w = 0.0);
+        for mem in &self.state.contacts {
+            let Some(pair) = model.pairs.get((mem.feature >> 32) as usize) else {
+                continue;
+            };
+            if !sticks_on_static(model, pair.a, pair.b, pair.friction, mem.impulse) {
+                continue;
+            }
+            if let Some((p, _)) = contact::detect::feature_point_gap(
+                &model.pairs,
+                &model.bodies,
+                &self.state,
+                mem.feature,
+            ) {
+                ws.pivot_sum[pair.a] += mem.impulse[0] * p;
+                ws.pivot_weight[pair.a] += mem.impulse[0];
+            }
         }
+    }
+
+    /// Pivots from the solve just done (contact points at the midpoint configuration).
+    fn pivots_from_solve(&mut self) {
+        let model = &*self.model;
+        let ws = &mut self.workspace;
+        ws.pivot_sum.iter_mut().for_each(|p| *p = DVec3::ZERO);
+        ws.pivot_weight.iter_mut().for_each(|w| *w = 0.0);
+        for (i, c) in ws.contacts.iter().enumerate() {
+            let l = [ws.lambda[3 * i], ws.lambda[3 * i + 1], ws.lambda[3 * i + 2]];
+            if sticks_on_static(model, c.body_a, c.body_b, c.friction, l) {
+                ws.pivot_sum[c.body_a] += l[0] * c.point;
+                ws.pivot_weight[c.body_a] += l[0];
+            }
+        }
+    }
+
+    /// After a sub-step of `s` seconds: the features that were open at its start (gap above
+    /// the tolerance) and closed within it faster than the impact speed, into
+    /// `workspace.closing`; and the bracket of the earliest, g(0) > 0 > g(s).
+    fn closing_features(&mut self, s: f64) -> Option<Closing> {
+        let model = &*self.model;
+        let ws = &mut self.workspace;
+        let tol = model.stepping.gap_tolerance;
+        ws.closing.clear();
+        let mut best: Option<(f64, Closing)> = None;
+        for (i, c) in ws.contacts.iter().enumerate() {
+            let Some((_, gap_start)) = contact::detect::feature_point_gap(
+                &model.pairs,
+                &model.bodies,
+                &ws.sub_start,
+                c.feature,
+            ) else {
+                continue;
+            };
+            let u_free = ws.u_free[i];
+            if gap_start <= tol || u_free >= -model.stepping.impact_speed {
+                continue;
+            }
+            let gap_end = c.gap + 0.5 * s * u_free;
+            if gap_end > tol {
+                continue;
+            }
+            ws.closing.push(c.feature);
+            // The fraction of the sub-step at which the gap closes, on the chord.
+            let at = gap_start / (gap_start - gap_end);
+            if best.is_none_or(|(b, _)| at < b) {
+                best = Some((at, Closing { gap_start }));
+            }
+        }
+        best.map(|(_, c)| c)
+    }
+
+    /// Redoes the sub-step from its start up to the instant t* at which the first of the
+    /// closing features touches: regula falsi (Illinois) on g(t) = the smallest gap of the
+    /// closing features at the end of a sub-step of t seconds, bracketed by g(0) > 0 > g(s).
+    /// The redone sub-steps leave the closing features out of the contact set, so g is the
+    /// smooth motion's and the iteration converges in a few steps. False (and the sub-step
+    /// taken whole, without them) if they do not in fact close within it: the trial's
+    /// straight-line estimate overshoots a vertex that approaches along an arc.
+    fn localize(&mut self, closing: Closing, s: f64) -> Result<bool, StepError> {
+        let tol = self.model.stepping.gap_tolerance;
+        self.excluding = true;
+        let result = (|| {
+            self.restart_substep();
+            self.midpoint_substep(s)?;
+            let (mut t_lo, mut g_lo) = (0.0, closing.gap_start);
+            let (mut t_hi, mut g_hi) = (s, self.closing_gap());
+            if g_hi > tol {
+                return Ok(false);
+            }
+            let mut side = 0i32;
+            for _ in 0..8 {
+                let t = (t_lo * g_hi - t_hi * g_lo) / (g_hi - g_lo);
+                let t = t.clamp(t_lo + 1e-4 * (t_hi - t_lo), t_hi - 1e-4 * (t_hi - t_lo));
+                self.restart_substep();
+                self.midpoint_substep(t)?;
+                let g = self.closing_gap();
+                if g.abs() <= tol {
+                    return Ok(true);
+                }
+                if g > 0.0 {
+                    (t_lo, g_lo) = (t, g);
+                    if side == 1 {
+                        g_hi *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    (t_hi, g_hi) = (t, g);
+                    if side == -1 {
+                        g_lo *= 0.5;
+                    }
+                    side = -1;
+                }
+            }
+            // Not within tolerance: end on the open side of the bracket, so that the feature
+            // is caught by the impact (if within its reach) or by the next sub-step.
+            if side < 0 && t_lo > 0.0 {
+                self.restart_substep();
+                self.midpoint_substep(t_lo)?;
+            }
+            Ok(true)
+        })();
+        self.excluding = false;
+        result
+    }
+
+    /// The smallest gap of the closing features in the current state, m.
+    fn closing_gap(&self) -> f64 {
+        self.workspace
+            .closing
+            .iter()
+            .filter_map(|&f| {
+                contact::detect::feature_point_gap(
+                    &self.model.pairs,
+                    &self.model.bodies,
+                    &self.state,
+                    f,
+                )
+            })
+            .fold(f64::INFINITY, |a, (_, g)| a.min(g))
+    }
+
+    /// (contact work, applied work, normal impulse) of the step so far.
+    fn works(&self) -> [f64; 3] {
+        [
+            self.stats.contact_work,
+            self.stats.applied_work,
+            self.step_impulse,
+        ]
+    }
+
+    /// Back to the start of the current sub-step, forgetting the works of the one redone.
+    fn restart_substep(&mut self) {
+        self.state.clone_from(&self.workspace.sub_start);
+        [
+            self.stats.contact_work,
+            self.stats.applied_work,
+            self.step_impulse,
+        ] = self.sub_start_works;
+    }
+
+    /// The impact at the current instant: contacts touching now (gap within ten tolerances)
+    /// get the velocity jump of the plastic (or Newton) impact law, u+_n >= -e u-_n, solved as
+    /// the same cone complementarity problem with no force and no gap term.
+    fn impact(&mut self) -> Result<(), StepError> {
+        let tol = self.model.stepping.gap_tolerance;
+        let ws = &mut self.workspace;
+        for (i, st) in self.state.bodies.iter().enumerate() {
+            ws.v_free[i] = st.velocity;
+            ws.w_free[i] = st.angular_velocity;
+            ws.positions[i] = st.position;
+            let b = &self.model.bodies[i];
+            ws.inv_inertia_world[i] = if b.kind == BodyKind::Dynamic {
+                integrate::world_inverse_inertia(st.orientation, b.inv_inertia)
+            } else {
+                DMat3::ZERO
+            };
+        }
+        contact::detect::detect(
+            &self.model.pairs,
+            &self.model.bodies,
+            &self.state,
+            &ws.v_free,
+            &ws.w_free,
+            0.0,
+            10.0 * tol,
+            &mut ws.contacts,
+        );
+        for c in ws.contacts.iter_mut() {
+            c.gap = 0.0;
+        }
+        self.assemble(1.0);
+        let work_before = self.stats.contact_work;
+        for a in self.workspace.applied.iter_mut() {
+            *a = Wrench::default();
+        }
+        let before = self.model.kinetic_energy(&self.state);
+        self.solve()?;
+        self.kick(0.0);
+        self.stats.impact_kinetic = [before, self.model.kinetic_energy(&self.state)];
+        self.stats.impact_work += self.stats.contact_work - work_before;
+        self.remember_impulses();
+        Ok(())
+    }
+}
+
+/// Whether a contact impulse `l` (n, t1, t2) of body `a` on body `b` holds a pivot: `b` is
+/// static, `a` dynamic, the contact pushes and sticks strictly inside its friction cone.
+#[inline]
+fn sticks_on_static(model: &Model, a: usize, b: usize, mu: f64, l: [f64; 3]) -> bool {
+    model.bodies[b].kind == BodyKind::Static
+        && model.bodies[a].kind == BodyKind::Dynamic
+        && mu > 0.0
+        && l[0] > 0.0
+        && l[1].hypot(l[2]) < mu * l[0] * (1.0 - 1e-6)
+}
+
+/// A kinematic body at its prescribed pose and velocity at time `t`.
+#[inline]
+fn set_prescribed(b: &crate::body::Body, st: &mut BodyState, t: f64) {
+    if let Some(m) = &b.prescribed {
+        let (x, q, v, w): (DVec3, DQuat, DVec3, DVec3) = m.at(t);
+        *st = BodyState {
+            position: x,
+            orientation: q.normalize(),
+            velocity: v,
+            angular_velocity: w,
+        };
     }
 }

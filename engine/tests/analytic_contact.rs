@@ -90,18 +90,11 @@ fn sliding_box_stops_after_v0_squared_over_2_mu_g() {
             b.velocity.x
         );
         let d = b.position.x - x0;
-        // Semi-implicit Euler moves with the end-of-step velocity: its exact discrete stop
-        // distance is v0^2 / (2 mu g) - v0 h / 2 (to within one step's travel).
-        let d_discrete = d_exact - v0 * h / 2.0;
-        let err = (d - d_discrete).abs() / d_discrete;
-        assert!(
-            err < 0.01,
-            "h = {h}: stopped after {d} m vs discrete {d_discrete} m"
-        );
-        if h <= 1e-3 {
-            let err = (d - d_exact).abs() / d_exact;
-            assert!(err < 0.01, "h = {h}: stopped after {d} m vs {d_exact} m");
-        }
+        // The midpoint scheme moves with the mean of the velocities before and after each
+        // kick: under constant friction its stop distance is v0^2 / (2 mu g) to within the
+        // last step's travel, at any step.
+        let err = (d - d_exact).abs() / d_exact;
+        assert!(err < 0.01, "h = {h}: stopped after {d} m vs {d_exact} m");
     }
 }
 

@@ -1,12 +1,20 @@
-//! Free fall equals the discrete integrator's exact prediction: with semi-implicit Euler,
-//! v_N = v0 + N h g and x_N = x0 + N h v0 + h^2 g N (N + 1) / 2, to round-off.
+//! Free fall equals each scheme's exact discrete prediction, to round-off:
+//! - midpoint (drift-kick-drift, position Verlet) is exact for constant force:
+//!   v_N = v0 + N h g, x_N = x0 + N h v0 + (N h)^2 g / 2;
+//! - semi-implicit Euler moves with the end-of-step velocity:
+//!   v_N = v0 + N h g, x_N = x0 + N h v0 + h^2 g N (N + 1) / 2.
 
 use glam::DVec3;
-use polyroll_engine::{Body, BodyState, MassProperties, ModelBuilder, World};
+use polyroll_engine::{Body, BodyState, MassProperties, ModelBuilder, Scheme, Stepping, World};
 use std::sync::Arc;
 
-fn check(h: f64) {
-    let mut b = ModelBuilder::new();
+fn check(h: f64, scheme: Scheme) {
+    let mut b = ModelBuilder::new()
+        .stepping(Stepping {
+            scheme,
+            ..Stepping::default()
+        })
+        .unwrap();
     let v0 = DVec3::new(0.3, -0.2, 4.0);
     let x0 = DVec3::new(1.0, 2.0, 3.0);
     let point = b
@@ -35,7 +43,10 @@ fn check(h: f64) {
     world.run(h, n).unwrap();
     let nf = n as f64;
     let v_exact = v0 + nf * h * g;
-    let x_exact = x0 + nf * h * v0 + h * h * g * nf * (nf + 1.0) / 2.0;
+    let x_exact = match scheme {
+        Scheme::Midpoint => x0 + nf * h * v0 + (nf * h).powi(2) * g / 2.0,
+        Scheme::Euler => x0 + nf * h * v0 + h * h * g * nf * (nf + 1.0) / 2.0,
+    };
     for id in [point, rigid] {
         let s = world.state().bodies[id.0];
         assert!(
@@ -46,7 +57,7 @@ fn check(h: f64) {
         );
         assert!(
             (s.position - x_exact).length() <= 1e-12 * x_exact.length(),
-            "h = {h}: x = {:?}, exact {:?}",
+            "h = {h}, {scheme:?}: x = {:?}, exact {:?}",
             s.position,
             x_exact
         );
@@ -55,10 +66,12 @@ fn check(h: f64) {
 
 #[test]
 fn free_fall_matches_discrete_prediction_at_1ms() {
-    check(1e-3);
+    check(1e-3, Scheme::Midpoint);
+    check(1e-3, Scheme::Euler);
 }
 
 #[test]
 fn free_fall_matches_discrete_prediction_at_60hz() {
-    check(1.0 / 60.0);
+    check(1.0 / 60.0, Scheme::Midpoint);
+    check(1.0 / 60.0, Scheme::Euler);
 }

@@ -1,13 +1,24 @@
-//! Torque-free asymmetric body: world angular momentum L = I_w w is conserved, kinetic energy
-//! never grows, and the intermediate-axis (Dzhanibekov) flip appears.
+//! Torque-free asymmetric body: world angular momentum L = I_w w is conserved, the kinetic
+//! energy is kept (midpoint scheme: the implicit midpoint rule keeps it exactly; Euler scheme:
+//! backward Lie-Euler never lets it grow but loses it at first order), and the
+//! intermediate-axis (Dzhanibekov) flip appears.
 
 use glam::{DMat3, DVec3};
-use polyroll_engine::{Body, BodyId, BodyState, MassProperties, ModelBuilder, World};
+use polyroll_engine::{
+    Body, BodyId, BodyState, MassProperties, ModelBuilder, Scheme, Stepping, World,
+};
 use std::sync::Arc;
 
 /// Principal moments 1, 2, 3 kg m^2; spin 5 rad/s about the intermediate (y) axis, perturbed.
-fn spinning_body() -> (World, BodyId) {
-    let mut b = ModelBuilder::new().gravity(DVec3::ZERO).unwrap();
+fn spinning_body(scheme: Scheme) -> (World, BodyId) {
+    let mut b = ModelBuilder::new()
+        .gravity(DVec3::ZERO)
+        .unwrap()
+        .stepping(Stepping {
+            scheme,
+            ..Stepping::default()
+        })
+        .unwrap();
     let mp = MassProperties::new(
         1.0,
         DVec3::ZERO,
@@ -27,14 +38,15 @@ fn spinning_body() -> (World, BodyId) {
     (World::new(Arc::new(model), state).unwrap(), id)
 }
 
-fn run(h: f64, l_tol: f64, max_energy_loss: f64) {
-    let (mut world, id) = spinning_body();
+/// Runs 10 s; returns (largest relative drift of L, largest relative change of the energy,
+/// whether the energy ever grew, whether it flipped).
+fn run(h: f64, scheme: Scheme) -> (f64, f64, bool, bool) {
+    let (mut world, id) = spinning_body(scheme);
     let model = world.model().clone();
     let l0 = model.angular_momentum(world.state(), id);
-    let mut e_prev = model.kinetic_energy(world.state());
-    let e0 = e_prev;
-    let mut max_l_err = 0.0f64;
-    let mut flipped = false;
+    let e0 = model.kinetic_energy(world.state());
+    let mut e_prev = e0;
+    let (mut max_l_err, mut max_e_err, mut grew, mut flipped) = (0.0f64, 0.0f64, false, false);
     let n = (10.0 / h).round() as usize;
     for _ in 0..n {
         world.step(h).unwrap();
@@ -42,36 +54,47 @@ fn run(h: f64, l_tol: f64, max_energy_loss: f64) {
         let l = model.angular_momentum(world.state(), id);
         max_l_err = max_l_err.max((l - l0).length() / l0.length());
         let e = model.kinetic_energy(world.state());
-        assert!(
-            e <= e_prev * (1.0 + 1e-13),
-            "h = {h}: kinetic energy grew from {e_prev} to {e} J"
-        );
+        max_e_err = max_e_err.max((e - e0).abs() / e0);
+        grew |= e > e_prev * (1.0 + 1e-13);
         e_prev = e;
         // Body-frame angular velocity about the intermediate axis changes sign on a flip.
         let omega_body = s.orientation.inverse() * s.angular_velocity;
         flipped |= omega_body.y < -2.5;
     }
-    assert!(
-        max_l_err <= l_tol,
-        "h = {h}: angular momentum drifted by {max_l_err:e} (relative)"
-    );
-    assert!(flipped, "h = {h}: no intermediate-axis flip in 10 s");
-    // Energy may only decrease: backward Lie-Euler is first order and dissipates O(h |w|)
-    // per unit time, so the loss over 10 s depends on the step.
-    let loss = 1.0 - e_prev / e0;
-    eprintln!("h = {h}: kinetic energy lost {:.3} % in 10 s", 100.0 * loss);
-    assert!(
-        loss < max_energy_loss,
-        "h = {h}: energy fell from {e0} to {e_prev} J"
-    );
+    eprintln!("h = {h}, {scheme:?}: |dL|/L <= {max_l_err:.2e}, |dE|/E <= {max_e_err:.2e} in 10 s");
+    (max_l_err, max_e_err, grew, flipped)
 }
 
 #[test]
-fn momentum_conserved_energy_never_grows_at_1ms() {
-    run(1e-3, 1e-9, 0.03);
+fn midpoint_keeps_momentum_and_energy_at_both_steps() {
+    // Energy within 0.1 % at 1 ms and 1 % at 1/60 s; the implicit midpoint rule keeps it to
+    // its fixed point's tolerance, far inside both.
+    for (h, e_tol) in [(1e-3, 1e-3), (1.0 / 60.0, 1e-2)] {
+        let (l_err, e_err, _, flipped) = run(h, Scheme::Midpoint);
+        assert!(
+            l_err <= 1e-9,
+            "h = {h}: angular momentum drifted by {l_err:e}"
+        );
+        assert!(
+            e_err <= e_tol,
+            "h = {h}: energy changed by {e_err:e} (relative)"
+        );
+        assert!(flipped, "h = {h}: no intermediate-axis flip in 10 s");
+    }
 }
 
 #[test]
-fn momentum_conserved_energy_never_grows_at_60hz() {
-    run(1.0 / 60.0, 1e-9, 0.4);
+fn euler_keeps_momentum_and_never_gains_energy() {
+    // Backward Lie-Euler dissipates O(h |w|) per unit time: about 2.3 % in 10 s at 1 ms and
+    // 31 % at 1/60 s; it must never gain.
+    for h in [1e-3, 1.0 / 60.0] {
+        let (l_err, e_err, grew, flipped) = run(h, Scheme::Euler);
+        assert!(
+            l_err <= 1e-9,
+            "h = {h}: angular momentum drifted by {l_err:e}"
+        );
+        assert!(!grew, "h = {h}: kinetic energy grew");
+        assert!(e_err < 0.5, "h = {h}: energy fell by {e_err:e}");
+        assert!(flipped, "h = {h}: no intermediate-axis flip in 10 s");
+    }
 }

@@ -7,9 +7,10 @@
 //! requires zero allocations outside clarabel's timers, on every path.
 #![allow(unsafe_code)]
 
-use polyroll_engine::{SolvePath, World, scenes};
+use polyroll_engine::{ContactParams, SolvePath, World, scenes};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 struct Counting;
@@ -53,43 +54,81 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// Runs the rolling robot scene with `params` (4000 warm-up steps of 1 ms, 1500 counted, then
+/// the same at 1/60 s) and returns the steps per costliest solve path, the QP solves, and the
+/// allocations outside clarabel's timers.
+fn count(params: ContactParams, steps: &[f64]) -> ([usize; 4], usize, usize) {
+    let scene = scenes::RobotScene::default().build().unwrap();
+    let model = Arc::new((*scene.model).clone().with_contact_params(params));
+    let mut world = World::new(model, scene.state).unwrap();
+    let mut paths = [0usize; 4];
+    let mut qp_solves = 0;
+    OTHER.store(0, Ordering::SeqCst);
+    for &h in steps {
+        for _ in 0..4000 {
+            world.step(h).unwrap();
+        }
+        COUNTING.store(true, Ordering::SeqCst);
+        for _ in 0..1500 {
+            let s = world.step(h).unwrap();
+            paths[s.solve.path as usize] += 1;
+            qp_solves += s.solve.fixed_point_iterations as usize;
+        }
+        COUNTING.store(false, Ordering::SeqCst);
+    }
+    (paths, qp_solves, OTHER.load(Ordering::SeqCst))
+}
+
+const BOTH: &[f64] = &[1e-3, 1.0 / 60.0];
+
 #[test]
 fn step_does_not_allocate_after_warm_up() {
-    // The rolling robot scene exercises every path: no contact, fast path and clarabel.
-    let scene = scenes::RobotScene::default().build().unwrap();
-    let mut world = World::new(scene.model, scene.state).unwrap();
-    let h = 1e-3;
-    for _ in 0..6000 {
-        world.step(h).unwrap();
+    // Every path: the default solve (no contact, fast path, Newton), Newton alone, clarabel
+    // alone; at 1 ms and at 1/60 s (impacts localised inside steps). Clarabel alone runs at
+    // 1 ms only: at 1/60 s it stops with InsufficientProgress on some 8-contact problems,
+    // which the default solve never gives it alone (it keeps Newton's iterate then).
+    let default = ContactParams::default();
+    let cases = [
+        ("default", default.clone(), SolvePath::FastPath, BOTH),
+        (
+            "newton",
+            ContactParams {
+                fast_path: false,
+                ..default.clone()
+            },
+            SolvePath::Newton,
+            BOTH,
+        ),
+        (
+            "clarabel",
+            ContactParams {
+                fast_path: false,
+                newton: false,
+                ..default
+            },
+            SolvePath::Clarabel,
+            &[1e-3],
+        ),
+    ];
+    for (name, params, path, steps) in cases {
+        let timers_before = CLARABEL_TIMERS.load(Ordering::SeqCst);
+        let (paths, qp_solves, other) = count(params, steps);
+        let timers = CLARABEL_TIMERS.load(Ordering::SeqCst) - timers_before;
+        assert!(
+            paths[path as usize] > 0,
+            "{name}: {path:?} not exercised: {paths:?}"
+        );
+        assert_eq!(
+            other, 0,
+            "{name}: {other} allocations in 3000 steps (paths {paths:?})"
+        );
+        eprintln!(
+            "{name}: paths {paths:?}: {timers} allocations inside clarabel's timers over \
+             {qp_solves} QP solves"
+        );
+        assert!(
+            timers <= 4 * qp_solves,
+            "{name}: {timers} timer allocations for {qp_solves} solves"
+        );
     }
-    let mut paths = [0usize; 3];
-    let mut qp_solves = 0;
-    COUNTING.store(true, Ordering::SeqCst);
-    for _ in 0..3000 {
-        let s = world.step(h).unwrap();
-        paths[s.solve.path as usize] += 1;
-        qp_solves += s.solve.fixed_point_iterations as usize;
-    }
-    COUNTING.store(false, Ordering::SeqCst);
-    let other = OTHER.load(Ordering::SeqCst);
-    let timers = CLARABEL_TIMERS.load(Ordering::SeqCst);
-    assert!(
-        paths[SolvePath::Clarabel as usize] > 0,
-        "clarabel path not exercised: {paths:?}"
-    );
-    assert!(
-        paths[SolvePath::FastPath as usize] > 0,
-        "fast path not exercised: {paths:?}"
-    );
-    assert_eq!(
-        other, 0,
-        "{other} allocations in 3000 steps (paths {paths:?})"
-    );
-    eprintln!(
-        "paths {paths:?}: {timers} allocations inside clarabel's timers over {qp_solves} QP solves"
-    );
-    assert!(
-        timers <= 4 * qp_solves,
-        "{timers} timer allocations for {qp_solves} solves"
-    );
 }

@@ -326,6 +326,14 @@ pub struct SimConfig {
     /// Sample rate of the written trajectory, in Hz, (0, 1e5]; default 100.
     #[serde(default = "default_rate")]
     pub sample_rate: f64,
+    /// Time-stepping scheme: `midpoint` (second order, pivot-exact, impacts localised; the
+    /// default) or `euler` (first-order velocity-level stepping).
+    #[serde(default = "default_scheme")]
+    pub scheme: String,
+}
+
+fn default_scheme() -> String {
+    "midpoint".into()
 }
 
 fn default_dt() -> f64 {
@@ -346,6 +354,7 @@ impl Default for SimConfig {
             initial_velocity: [0.0; 3],
             initial_angular_velocity: [0.0; 3],
             sample_rate: default_rate(),
+            scheme: default_scheme(),
         }
     }
 }
@@ -594,6 +603,13 @@ impl Config {
             )?;
         }
         check_range("sim.sample_rate", s.sample_rate, 1e-9, 1e5, "Hz")?;
+        if polyroll_engine::Scheme::from_name(&s.scheme).is_none() {
+            return Err(ModelError::range(
+                "sim.scheme",
+                &s.scheme,
+                polyroll_engine::Scheme::NAMES.join(" | "),
+            ));
+        }
         Ok(())
     }
 

@@ -79,6 +79,23 @@ pub struct Summary {
     pub fast_path_fraction: f64,
     /// Fraction of steps solved by clarabel.
     pub clarabel_fraction: f64,
+    /// Fraction of steps whose costliest solve was the semismooth Newton iteration.
+    pub newton_fraction: f64,
+    /// Contact solves in the rollout (a step solves once per sub-step, more at impacts).
+    pub solves: u64,
+    /// Of those, solves that needed clarabel.
+    pub clarabel_solves: u64,
+    /// Steps with a contact solve that did not converge (a lagged-cone fixed point stopped
+    /// early, or clarabel failed and the Newton iterate was kept).
+    pub solver_not_converged_steps: u64,
+    /// Largest friction-cone violation of any accepted impulse, N s.
+    pub max_cone_violation: f64,
+    /// Largest complementarity |lambda_n w_n| of any accepted impulse, N s m/s.
+    pub max_complementarity: f64,
+    /// Impacts localised inside steps.
+    pub impacts: u64,
+    /// Why the fast path's guess was refused, by condition (counts of solves).
+    pub fast_path_refusals: std::collections::BTreeMap<String, u64>,
 }
 
 /// Accumulates the metrics step by step.
@@ -105,6 +122,14 @@ pub struct Metrics {
     max_height: f64,
     fast: u64,
     clarabel: u64,
+    newton: u64,
+    solves: u64,
+    clarabel_solves: u64,
+    not_converged: u64,
+    max_cone: f64,
+    max_complementarity: f64,
+    impacts: u64,
+    refusals: [u64; 7],
     steps: u64,
     path: f64,
     prev_position: DVec3,
@@ -144,25 +169,43 @@ impl Metrics {
             max_height: f.position.dot(robot.ground_normal),
             fast: 0,
             clarabel: 0,
+            newton: 0,
+            solves: 0,
+            clarabel_solves: 0,
+            not_converged: 0,
+            max_cone: 0.0,
+            max_complementarity: 0.0,
+            impacts: 0,
+            refusals: [0; 7],
             steps: 0,
             path: 0.0,
             prev_position: f.position,
         }
     }
 
-    /// Records one step of length `h` ending in `state`.
+    /// Records one step of length `h` ending in `state`, with its statistics.
     pub fn record(
         &mut self,
         robot: &Robot,
         state: &State,
         h: f64,
-        path: polyroll_engine::SolvePath,
+        stats: &polyroll_engine::StepStats,
     ) {
         self.steps += 1;
-        match path {
+        match stats.solve.path {
             polyroll_engine::SolvePath::FastPath => self.fast += 1,
+            polyroll_engine::SolvePath::Newton => self.newton += 1,
             polyroll_engine::SolvePath::Clarabel => self.clarabel += 1,
             polyroll_engine::SolvePath::NoContact => {}
+        }
+        self.solves += u64::from(stats.solves);
+        self.clarabel_solves += u64::from(stats.clarabel_solves);
+        self.not_converged += u64::from(stats.not_converged > 0);
+        self.max_cone = self.max_cone.max(stats.max_cone_violation);
+        self.max_complementarity = self.max_complementarity.max(stats.max_complementarity);
+        self.impacts += u64::from(stats.impacts);
+        for (total, n) in self.refusals.iter_mut().zip(stats.refusals) {
+            *total += u64::from(n);
         }
         let f = &state.bodies[robot.frame.0];
         let axis = f.orientation * DVec3::Y;
@@ -341,6 +384,18 @@ impl Metrics {
             fitness,
             fast_path_fraction: self.fast as f64 / steps,
             clarabel_fraction: self.clarabel as f64 / steps,
+            newton_fraction: self.newton as f64 / steps,
+            solves: self.solves,
+            clarabel_solves: self.clarabel_solves,
+            solver_not_converged_steps: self.not_converged,
+            max_cone_violation: self.max_cone,
+            max_complementarity: self.max_complementarity,
+            impacts: self.impacts,
+            fast_path_refusals: polyroll_engine::Refusal::ALL
+                .iter()
+                .zip(self.refusals)
+                .map(|(r, n)| (r.name().to_string(), n))
+                .collect(),
         }
     }
 }

@@ -110,7 +110,13 @@ impl Robot {
         let slope = config.ground.slope_deg.to_radians();
         let q0 = DQuat::from_rotation_y(slope);
         let ground_normal = q0 * DVec3::Z;
-        let mut b = ModelBuilder::new();
+        let scheme = polyroll_engine::Scheme::from_name(&config.sim.scheme).ok_or_else(|| {
+            ModelError::range("sim.scheme", &config.sim.scheme, "midpoint | euler")
+        })?;
+        let mut b = ModelBuilder::new().stepping(polyroll_engine::Stepping {
+            scheme,
+            ..Default::default()
+        })?;
         let ground = b.add_body(
             Body::fixed("ground", Some(Shape::incline(slope)?)),
             BodyState::at(DVec3::ZERO),

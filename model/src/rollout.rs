@@ -66,8 +66,8 @@ pub fn run_with(
     let mut trajectory = Vec::new();
     let start = std::time::Instant::now();
     for k in 0..steps {
-        let path = world.step(dt)?.solve.path;
-        metrics.record(robot, world.state(), dt, path);
+        let stats = *world.step(dt)?;
+        metrics.record(robot, world.state(), dt, &stats);
         if record && (k + 1) % every == 0 {
             let s = world.state();
             let f = &s.bodies[robot.frame.0];

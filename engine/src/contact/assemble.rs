@@ -6,14 +6,17 @@
 //! the contact point. Then
 //!     N_kl = sum over bodies shared by rows k and l of s_k s_l (m^-1 d_k . d_l) + j_k . I^-1 j_l
 //! with s = +1 on side a, -1 on side b and j the signed angular Jacobian.
-//! The normal row's bias is c_n = phi / h for a gap (speculative: the contact may close exactly
-//! this step, never more) and push_out * phi / h for a penetration; with restitution e and an
-//! approach faster than the threshold, c_n = min(c_n, e u_n^-) makes the contact bounce.
+//! The normal row's bias is c_n = phi / t_c for a gap, t_c the time left before positions are
+//! next read (speculative: the contact may close exactly by then, never more), and
+//! push_out * phi / h for a penetration, h the whole step (so that a short sub-step never
+//! pushes out faster); with restitution e and an approach faster than the threshold,
+//! c_n = min(c_n, e u_n^-) makes the contact bounce.
 
 use super::{Contact, ContactParams, ContactRows};
 use glam::{DMat3, DVec3};
 
-/// Builds `rows`, the dense column-major Delassus `n_mat` (3m x 3m) and `r` (3m).
+/// Builds `rows`, the dense column-major Delassus `n_mat` (3m x 3m), `r` (3m) and the free
+/// normal velocities u_n = n . (v*_a - v*_b) at the contact points (m, m/s).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn assemble(
     contacts: &[Contact],
@@ -22,16 +25,19 @@ pub(crate) fn assemble(
     inv_inertia_world: &[DMat3],
     v_free: &[DVec3],
     w_free: &[DVec3],
-    h: f64,
+    closing: f64,
+    push_out_time: f64,
     params: &ContactParams,
     rows: &mut Vec<ContactRows>,
     n_mat: &mut Vec<f64>,
     r: &mut Vec<f64>,
+    normal_velocity: &mut Vec<f64>,
 ) {
     let m = contacts.len();
     let dim = 3 * m;
     rows.clear();
     r.clear();
+    normal_velocity.clear();
     for c in contacts {
         let (a, b) = (c.body_a, c.body_b);
         let ra = c.point - positions[a];
@@ -51,10 +57,11 @@ pub(crate) fn assemble(
             row.ang_w_b[k] = inv_inertia_world[b] * row.ang_b[k];
         }
         let u_n = c.normal.dot(va - vb);
+        normal_velocity.push(u_n);
         let mut bias = if c.gap >= 0.0 {
-            c.gap / h
+            c.gap / closing
         } else {
-            params.push_out * c.gap / h
+            params.push_out * c.gap / push_out_time
         };
         if c.restitution > 0.0 && u_n < -params.restitution_threshold {
             bias = bias.min(c.restitution * u_n);

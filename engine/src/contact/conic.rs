@@ -37,7 +37,7 @@ const ANDERSON_MEMORY: usize = 3;
 #[derive(Default)]
 pub(crate) struct ConicSolver {
     solvers: Vec<Option<Box<DefaultSolver<f64>>>>,
-    robust: Option<Box<DefaultSolver<f64>>>,
+    robust: Vec<Option<Box<DefaultSolver<f64>>>>,
     p_vals: Vec<f64>,
     q: Vec<f64>,
     b: Vec<f64>,
@@ -177,16 +177,14 @@ impl ConicSolver {
             }
             if self.solvers.len() <= m {
                 self.solvers.resize_with(m + 1, || None);
+                self.robust.resize_with(m + 1, || None);
             }
             let slot = if robust {
-                // Rare fallback: a fresh solver with equilibration and iterative refinement.
-                &mut self.robust
+                // Rare fallback: a solver with equilibration and iterative refinement.
+                &mut self.robust[m]
             } else {
                 &mut self.solvers[m]
             };
-            if robust {
-                *slot = None;
-            }
             let solver: &mut DefaultSolver<f64> = match slot {
                 Some(solver) => {
                     let updated = solver

@@ -10,6 +10,7 @@ use super::{CollisionPair, Contact, PairKind};
 use crate::body::Body;
 use crate::math::tangent_basis;
 use crate::shape::Shape;
+use crate::state::BodyState;
 use crate::state::State;
 use glam::DVec3;
 
@@ -64,8 +65,7 @@ pub(crate) fn detect(
                 else {
                     continue;
                 };
-                let n = sb.orientation * *normal;
-                let d = n.dot(sb.position) + offset;
+                let (n, d) = plane(sb, *normal, *offset);
                 for (k, v) in poly.vertices().iter().enumerate() {
                     let p = sa.position + sa.orientation * *v;
                     push(p, n, n.dot(p) - d, k);
@@ -77,10 +77,9 @@ pub(crate) fn detect(
                 else {
                     continue;
                 };
-                let n = sb.orientation * *normal;
-                let d = n.dot(sb.position) + offset;
-                let c = sa.position;
-                push(c - *radius * n, n, n.dot(c) - d - radius, 0);
+                let (n, d) = plane(sb, *normal, *offset);
+                let (p, gap) = sphere_on_plane(sa.position, *radius, n, d);
+                push(p, n, gap, 0);
             }
             PairKind::SphereInPolyhedron => {
                 let (Some(Shape::Sphere { radius }), Some(Shape::Polyhedron(poly))) =
@@ -88,15 +87,80 @@ pub(crate) fn detect(
                 else {
                     continue;
                 };
-                let c = sa.position;
                 for (k, f) in poly.faces().iter().enumerate() {
-                    // Face plane in the world: n_f . x = d_f; the sphere must stay on the inner
-                    // side, so the contact normal points inward (-n_f).
-                    let nf = sb.orientation * f.normal;
-                    let d = nf.dot(sb.position) + f.offset;
-                    push(c + *radius * nf, -nf, d - nf.dot(c) - radius, k);
+                    let (p, n, gap) = sphere_in_face(sa.position, *radius, sb, f);
+                    push(p, n, gap, k);
                 }
             }
         }
+    }
+}
+
+/// World plane n . x = d of a half-space given in its body's frame.
+#[inline]
+fn plane(body: &BodyState, normal: DVec3, offset: f64) -> (DVec3, f64) {
+    let n = body.orientation * normal;
+    (n, n.dot(body.position) + offset)
+}
+
+/// Lowest point of a sphere (centre c, radius r) on the plane n . x = d, and its gap.
+#[inline]
+fn sphere_on_plane(c: DVec3, radius: f64, n: DVec3, d: f64) -> (DVec3, f64) {
+    (c - radius * n, n.dot(c) - d - radius)
+}
+
+/// A sphere inside a polyhedron against one face: the face plane in the world is
+/// n_f . x = d_f; the sphere stays on the inner side, so the contact normal points inward
+/// (-n_f). Returns (point, normal, gap).
+#[inline]
+fn sphere_in_face(
+    c: DVec3,
+    radius: f64,
+    frame: &BodyState,
+    face: &crate::shape::Face,
+) -> (DVec3, DVec3, f64) {
+    let nf = frame.orientation * face.normal;
+    let d = nf.dot(frame.position) + face.offset;
+    (c + radius * nf, -nf, d - nf.dot(c) - radius)
+}
+
+/// Point (world, m) and gap (m) of the feature `feature` (a [`Contact::feature`] id) in
+/// `state`; `None` if the id names no feature of the model.
+pub(crate) fn feature_point_gap(
+    pairs: &[CollisionPair],
+    bodies: &[Body],
+    state: &State,
+    feature: u64,
+) -> Option<(DVec3, f64)> {
+    let pair = pairs.get((feature >> 32) as usize)?;
+    let index = (feature & 0xffff_ffff) as usize;
+    let (sa, sb) = (&state.bodies[pair.a], &state.bodies[pair.b]);
+    match (pair.kind, &bodies[pair.a].shape, &bodies[pair.b].shape) {
+        (
+            PairKind::PolyhedronHalfSpace,
+            Some(Shape::Polyhedron(poly)),
+            Some(Shape::HalfSpace { normal, offset }),
+        ) => {
+            let (n, d) = plane(sb, *normal, *offset);
+            let p = sa.position + sa.orientation * *poly.vertices().get(index)?;
+            Some((p, n.dot(p) - d))
+        }
+        (
+            PairKind::SphereHalfSpace,
+            Some(Shape::Sphere { radius }),
+            Some(Shape::HalfSpace { normal, offset }),
+        ) => {
+            let (n, d) = plane(sb, *normal, *offset);
+            Some(sphere_on_plane(sa.position, *radius, n, d))
+        }
+        (
+            PairKind::SphereInPolyhedron,
+            Some(Shape::Sphere { radius }),
+            Some(Shape::Polyhedron(poly)),
+        ) => {
+            let (p, _, gap) = sphere_in_face(sa.position, *radius, sb, poly.faces().get(index)?);
+            Some((p, gap))
+        }
+        _ => None,
     }
 }

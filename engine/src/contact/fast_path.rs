@@ -16,10 +16,8 @@
 //!
 //! (N, r, mu, guess) => (lambda, accepted)
 
-use super::Contact;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::lu::partial_pivoting as lu;
-use faer::{MatMut, Par};
+use super::dense::DenseLu;
+use super::{Contact, Refusal};
 
 /// The guessed state of one contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,12 +38,7 @@ pub(crate) struct FastPathScratch {
     /// (row of N, equation) pairs: the unknowns' columns.
     cols: Vec<(usize, Guess)>,
     rows: Vec<usize>,
-    a: Vec<f64>,
-    rhs: Vec<f64>,
-    perm: Vec<usize>,
-    perm_inv: Vec<usize>,
-    mem: Option<MemBuffer>,
-    mem_dim: usize,
+    lu: DenseLu,
 }
 
 /// Outcome of a fast-path attempt sequence.
@@ -54,6 +47,8 @@ pub(crate) struct FastPathResult {
     pub accepted: bool,
     /// Guesses tried.
     pub attempts: u32,
+    /// The condition that refused the last guess, if one did.
+    pub refusal: Option<Refusal>,
 }
 
 /// Relative tolerance on the slip direction of a sliding contact.
@@ -74,14 +69,17 @@ pub(crate) fn solve(
     let v_scale = r.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-12);
     let v_tol = 1e-9 * v_scale;
     let mut attempts = 0;
+    let mut refusal = None;
     while attempts < max_attempts {
         attempts += 1;
         lambda.iter_mut().for_each(|l| *l = 0.0);
         if !solve_guess(n_mat, r, dim, contacts, regularization, scratch, lambda) {
+            refusal = Some(Refusal::Singular);
             break;
         }
         // KKT check; every violation also corrects the guess for the next attempt.
         let mut ok = true;
+        refusal = None;
         for (i, c) in contacts.iter().enumerate() {
             let row = 3 * i;
             let w = |k: usize| -> f64 {
@@ -96,18 +94,21 @@ pub(crate) fn solve(
                 Guess::Open => {
                     if w(row) < -v_tol {
                         ok = false;
+                        refusal.get_or_insert(Refusal::OpenCloses);
                         scratch.guess[i] = Guess::Stick;
                     }
                 }
                 Guess::Stick => {
                     if ln <= 0.0 {
                         ok = false;
+                        refusal.get_or_insert(Refusal::StickPulls);
                         scratch.guess[i] = Guess::Open;
                     } else if c.friction > 0.0 {
                         let (t1, t2) = (lambda[row + 1], lambda[row + 2]);
                         let lt = (t1 * t1 + t2 * t2).sqrt();
                         if lt >= c.friction * ln * (1.0 - 1e-12) {
                             ok = false;
+                            refusal.get_or_insert(Refusal::StickSlides);
                             scratch.guess[i] = Guess::Slide([t1 / lt, t2 / lt]);
                         }
                     }
@@ -115,6 +116,7 @@ pub(crate) fn solve(
                 Guess::Slide(d) => {
                     if ln <= 0.0 {
                         ok = false;
+                        refusal.get_or_insert(Refusal::SlidePulls);
                         scratch.guess[i] = Guess::Open;
                         continue;
                     }
@@ -124,9 +126,11 @@ pub(crate) fn solve(
                     let speed = (w1 * w1 + w2 * w2).sqrt();
                     if along >= -v_tol {
                         ok = false;
+                        refusal.get_or_insert(Refusal::SlideSticks);
                         scratch.guess[i] = Guess::Stick;
                     } else if (p1 * p1 + p2 * p2).sqrt() > DIRECTION_TOLERANCE * speed {
                         ok = false;
+                        refusal.get_or_insert(Refusal::SlideTurned);
                         scratch.guess[i] = Guess::Slide([-w1 / speed, -w2 / speed]);
                     }
                 }
@@ -136,12 +140,14 @@ pub(crate) fn solve(
             return FastPathResult {
                 accepted: true,
                 attempts,
+                refusal: None,
             };
         }
     }
     FastPathResult {
         accepted: false,
         attempts,
+        refusal,
     }
 }
 
@@ -184,9 +190,7 @@ fn solve_guess(
         return true;
     }
     // A[e, u] = (N + R)[row_e, col_u], a sliding unknown lambda_n carrying mu d along t1, t2.
-    s.a.clear();
-    s.a.resize(d * d, 0.0);
-    s.rhs.clear();
+    s.lu.reset(d);
     let entry = |k: usize, j: usize| {
         n_mat[j * dim + k]
             + if j == k {
@@ -197,7 +201,7 @@ fn solve_guess(
     };
     for (u, &(col, kind)) in s.cols.iter().enumerate() {
         for (e, &row) in s.rows.iter().enumerate() {
-            s.a[u * d + e] = match kind {
+            s.lu.a[u * d + e] = match kind {
                 Guess::Slide(dir) => {
                     let mu = contacts[col / 3].friction;
                     entry(row, col)
@@ -208,42 +212,13 @@ fn solve_guess(
         }
     }
     for &row in &s.rows {
-        s.rhs.push(-r[row]);
+        s.lu.rhs.push(-r[row]);
     }
-    if s.mem.is_none() || s.mem_dim < d {
-        let req =
-            lu::factor::lu_in_place_scratch::<usize, f64>(d, d, Par::Seq, Default::default()).or(
-                lu::solve::solve_in_place_scratch::<usize, f64>(d, 1, Par::Seq),
-            );
-        s.mem = Some(MemBuffer::new(req));
-        s.mem_dim = d;
-    }
-    s.perm.clear();
-    s.perm.resize(d, 0);
-    s.perm_inv.clear();
-    s.perm_inv.resize(d, 0);
-    let Some(mem) = s.mem.as_mut() else {
-        return false;
-    };
-    let stack = MemStack::new(mem);
-    let mut a = MatMut::from_column_major_slice_mut(&mut s.a[..], d, d);
-    let (_, perm) = lu::factor::lu_in_place(
-        a.as_mut(),
-        &mut s.perm,
-        &mut s.perm_inv,
-        Par::Seq,
-        stack,
-        Default::default(),
-    );
-    let diag_ok =
-        (0..d).all(|k| a[(k, k)].abs() > 1e-14 * (1.0 + a[(k, k)].abs()) && a[(k, k)].is_finite());
-    if !diag_ok {
+    if !s.lu.solve(d) {
         return false;
     }
-    let rhs = MatMut::from_column_major_slice_mut(&mut s.rhs[..], d, 1);
-    lu::solve::solve_in_place(a.as_ref(), a.as_ref(), perm, rhs, Par::Seq, stack);
     for (u, &(col, kind)) in s.cols.iter().enumerate() {
-        let x = s.rhs[u];
+        let x = s.lu.rhs[u];
         lambda[col] = x;
         if let Guess::Slide(dir) = kind {
             let mu = contacts[col / 3].friction;

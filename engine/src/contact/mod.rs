@@ -11,8 +11,10 @@
 
 pub(crate) mod assemble;
 pub(crate) mod conic;
+pub(crate) mod dense;
 pub(crate) mod detect;
 pub(crate) mod fast_path;
+pub(crate) mod newton;
 pub(crate) mod solve;
 
 use crate::error::{BuildError, check};
@@ -63,6 +65,8 @@ pub struct ContactParams {
     pub max_fixed_point_iterations: u32,
     /// Try the sticking active-set fast path before clarabel.
     pub fast_path: bool,
+    /// Try the semismooth Newton iteration when the fast path's guess is refused.
+    pub newton: bool,
     /// Clarabel's gap and feasibility tolerances (relative, on the scaled problem); > 0.
     pub solver_tolerance: f64,
     /// Clarabel's iteration limit; >= 1.
@@ -79,6 +83,7 @@ impl Default for ContactParams {
             fixed_point_tolerance: 1e-6,
             max_fixed_point_iterations: 25,
             fast_path: true,
+            newton: true,
             solver_tolerance: 1e-9,
             solver_max_iterations: 100,
         }
@@ -184,8 +189,55 @@ pub enum SolvePath {
     NoContact,
     /// The active-set guess satisfied the QP's optimality conditions.
     FastPath,
+    /// The semismooth Newton iteration converged from the fast path's last guess.
+    Newton,
     /// Clarabel solved the lagged-cone QPs.
     Clarabel,
+}
+
+/// Which optimality condition refused the fast path's last active-set guess.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Refusal {
+    /// A contact guessed open would close (w_n < 0).
+    OpenCloses,
+    /// A contact guessed sticking pulls (lambda_n <= 0).
+    StickPulls,
+    /// A sticking contact's friction left its cone (it slides).
+    StickSlides,
+    /// A sliding contact pulls (lambda_n <= 0).
+    SlidePulls,
+    /// A sliding contact's slip stopped or reversed (it sticks).
+    SlideSticks,
+    /// A sliding contact's slip turned away from the guessed direction.
+    SlideTurned,
+    /// The guess's linear system was singular.
+    Singular,
+}
+
+impl Refusal {
+    /// Every refusal, in a fixed order (for counting).
+    pub const ALL: [Refusal; 7] = [
+        Refusal::OpenCloses,
+        Refusal::StickPulls,
+        Refusal::StickSlides,
+        Refusal::SlidePulls,
+        Refusal::SlideSticks,
+        Refusal::SlideTurned,
+        Refusal::Singular,
+    ];
+
+    /// A short snake_case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Refusal::OpenCloses => "open_closes",
+            Refusal::StickPulls => "stick_pulls",
+            Refusal::StickSlides => "stick_slides",
+            Refusal::SlidePulls => "slide_pulls",
+            Refusal::SlideSticks => "slide_sticks",
+            Refusal::SlideTurned => "slide_turned",
+            Refusal::Singular => "singular",
+        }
+    }
 }
 
 /// Clarabel's final status, copied so that step statistics stay `Copy`.
@@ -211,6 +263,10 @@ pub struct SolveStats {
     pub status: QpStatus,
     /// Active-set guesses tried by the fast path.
     pub fast_path_attempts: u32,
+    /// Why the fast path's last guess was refused (when it was).
+    pub fast_path_refusal: Option<Refusal>,
+    /// Semismooth Newton steps taken.
+    pub newton_iterations: u32,
     /// Lagged-cone iterations (clarabel solves).
     pub fixed_point_iterations: u32,
     /// Whether the lagged-cone iteration met its tolerance.

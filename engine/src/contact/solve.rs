@@ -3,11 +3,17 @@
 //! 1. Guess the active set from the previous step's impulses (matched by feature id): a contact
 //!    that pushed last step sticks, a new one sticks if it is closing (r_n < 0).
 //! 2. Fast path ([`super::fast_path`]): accepted only if it satisfies the KKT conditions.
-//! 3. Otherwise the lagged-cone fixed point in clarabel ([`super::conic`]), started from the
-//!    previous step's normal impulses (or the fast path's estimate for new contacts).
+//! 3. Otherwise the semismooth Newton iteration ([`super::newton`]) from the fast path's last
+//!    guess, projected on the cones: accepted when the Alart-Curnier residual meets the
+//!    tolerance (it is zero exactly at the Coulomb solution).
+//! 4. Otherwise the lagged-cone fixed point in clarabel ([`super::conic`]), started from the
+//!    previous step's normal impulses (or the fast path's estimate for new contacts). Should
+//!    clarabel fail too, the Newton iterate with the smaller residual is kept and the solve is
+//!    reported as not converged (a counted warning, not an abort).
 
 use super::conic::{ConicResult, ConicSolver};
 use super::fast_path::{self, FastPathScratch, Guess};
+use super::newton::{self, NewtonScratch};
 use super::{Contact, ContactParams, QpStatus, SolvePath, SolveStats};
 use crate::state::ContactMemory;
 
@@ -15,6 +21,9 @@ use crate::state::ContactMemory;
 #[derive(Default)]
 pub(crate) struct SolveScratch {
     pub fast: FastPathScratch,
+    pub newton: NewtonScratch,
+    /// The Newton iterate, kept while clarabel runs.
+    newton_lambda: Vec<f64>,
     pub conic: ConicSolver,
     pub lambda_n_guess: Vec<f64>,
     pub warm: Vec<Option<[f64; 3]>>,
@@ -57,6 +66,29 @@ fn gather(n_mat: &[f64], r: &[f64], contacts: &[Contact], s: &mut SolveScratch) 
     }
 }
 
+/// Most semismooth Newton steps before clarabel takes over.
+const NEWTON_MAX_ITERATIONS: u32 = 25;
+
+/// Newton's tolerance on the contact velocities, relative to the largest free contact
+/// velocity |r|: 1e-6, as precise as clarabel's lagged-cone fixed point (1e-6 on the normal
+/// impulses) and far above the round-off of the regularised system (N + R has a condition
+/// number near 1/eps_R = 1e7 for the contacts of one rigid face).
+const NEWTON_TOLERANCE: f64 = 1e-6;
+
+/// The contact mode an impulse (n, t1, t2) shows: open if it does not push, sliding along
+/// its friction if that is at the cone's edge, else sticking.
+fn guess_from(l: &[f64], mu: f64) -> Guess {
+    if l[0] <= 0.0 {
+        return Guess::Open;
+    }
+    let lt = l[1].hypot(l[2]);
+    if mu > 0.0 && lt >= mu * l[0] * (1.0 - 1e-6) {
+        Guess::Slide([l[1] / lt, l[2] / lt])
+    } else {
+        Guess::Stick
+    }
+}
+
 /// A failed clarabel solve: (status, iterations).
 pub(crate) type SolveFailure = (String, u32);
 
@@ -93,15 +125,7 @@ pub(crate) fn solve(
             .zip(contacts)
             .enumerate()
             .map(|(i, (w, c))| match w {
-                Some(l) if l[0] > 0.0 => {
-                    let lt = (l[1] * l[1] + l[2] * l[2]).sqrt();
-                    if c.friction > 0.0 && lt >= c.friction * l[0] * (1.0 - 1e-6) {
-                        Guess::Slide([l[1] / lt, l[2] / lt])
-                    } else {
-                        Guess::Stick
-                    }
-                }
-                Some(_) => Guess::Open,
+                Some(l) => guess_from(l, c.friction),
                 None if r[3 * i] < 0.0 => Guess::Stick,
                 None => Guess::Open,
             }),
@@ -118,11 +142,80 @@ pub(crate) fn solve(
             lambda,
         );
         stats.fast_path_attempts = res.attempts;
+        stats.fast_path_refusal = res.refusal;
         fast_tried = true;
         if res.accepted {
             stats.path = SolvePath::FastPath;
             finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
             return Ok(stats);
+        }
+    }
+    scratch.newton_lambda.clear();
+    if params.newton {
+        // Start from the fast path's last guess (or the warm start), inside the cones.
+        for (i, c) in contacts.iter().enumerate() {
+            let k = 3 * i;
+            if !fast_tried || !lambda[k..k + 3].iter().all(|l| l.is_finite()) {
+                lambda[k..k + 3].copy_from_slice(&scratch.warm[i].unwrap_or([0.0; 3]));
+            }
+            lambda[k] = lambda[k].max(0.0);
+            let lt = lambda[k + 1].hypot(lambda[k + 2]);
+            let bound = c.friction * lambda[k];
+            if lt > bound {
+                let f = if lt > 0.0 { bound / lt } else { 0.0 };
+                lambda[k + 1] *= f;
+                lambda[k + 2] *= f;
+            }
+        }
+        let res = newton::solve(
+            n_mat,
+            r,
+            contacts,
+            params.regularization,
+            NEWTON_MAX_ITERATIONS,
+            NEWTON_TOLERANCE * r.iter().fold(0.0f64, |a, b| a.max(b.abs())) + 1e-12,
+            &mut scratch.newton,
+            lambda,
+        );
+        stats.newton_iterations = res.iterations;
+        if res.converged {
+            stats.path = SolvePath::Newton;
+            stats.fixed_point_converged = true;
+            finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
+            return Ok(stats);
+        }
+        if lambda.iter().all(|l| l.is_finite()) {
+            scratch.newton_lambda.extend_from_slice(lambda);
+            // Polish: the Newton iterate's modes as the fast path's guess. Near a degenerate
+            // solution (the contacts of one rigid edge or face, whose Delassus is singular
+            // up to R) Newton stalls while the modes are right, and the exact active-set
+            // solve then finishes it, still KKT-checked.
+            if params.fast_path {
+                scratch.fast.guess.clear();
+                scratch
+                    .fast
+                    .guess
+                    .extend(contacts.iter().enumerate().map(|(i, c)| {
+                        guess_from(&scratch.newton_lambda[3 * i..3 * i + 3], c.friction)
+                    }));
+                let res = fast_path::solve(
+                    n_mat,
+                    r,
+                    contacts,
+                    params.regularization,
+                    6,
+                    &mut scratch.fast,
+                    lambda,
+                );
+                stats.fast_path_attempts += res.attempts;
+                if res.accepted {
+                    stats.path = SolvePath::Newton;
+                    stats.fixed_point_converged = true;
+                    finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
+                    return Ok(stats);
+                }
+                lambda.copy_from_slice(&scratch.newton_lambda);
+            }
         }
     }
     // Initial guess of the normal impulses, and the contacts given to the QP: those that pushed
@@ -146,6 +239,13 @@ pub(crate) fn solve(
     stats.path = SolvePath::Clarabel;
     for _round in 0..4 {
         gather(n_mat, r, contacts, scratch);
+        if scratch.index.is_empty() {
+            // Nothing pushes and nothing closes: lambda = 0 is the solution.
+            lambda.iter_mut().for_each(|l| *l = 0.0);
+            stats.status = QpStatus::Solved;
+            stats.fixed_point_converged = true;
+            break;
+        }
         let mut res = scratch.conic.solve(
             &scratch.sub_n,
             &scratch.sub_r,
@@ -180,6 +280,13 @@ pub(crate) fn solve(
         stats.fixed_point_converged = res.converged;
         stats.fixed_point_residual = res.residual;
         if let Some(failure) = res.failure {
+            if scratch.newton_lambda.len() == lambda.len() {
+                // Keep the Newton iterate: reported, not converged.
+                lambda.copy_from_slice(&scratch.newton_lambda);
+                stats.fixed_point_converged = false;
+                finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
+                return Ok(stats);
+            }
             return Err(failure);
         }
         // Scatter, then check the excluded contacts.

@@ -158,7 +158,7 @@ fn roll(
         world.step(ctx.dt)?;
         let s = world.state();
         let spin = probe.spin(s);
-        let normal: f64 = world.workspace().impulses().chunks(3).map(|c| c[0]).sum();
+        let normal = world.step_normal_impulse();
         let impulsive = normal > 2.0 * weight_impulse;
         if impulsive && !in_impact {
             spin_before = spin_prev;

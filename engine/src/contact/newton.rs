@@ -1,0 +1,241 @@
+//! Semismooth Newton on the Alart-Curnier function: exact Coulomb friction from a warm start,
+//! on the same small dense system as the fast path, when the fast path's guess of the active
+//! set was wrong (a slip direction that turned, a contact that opens or closes).
+//!
+//! With W = N + R and w = W lambda + r (the contact velocity after the impulse, gap term
+//! included), per contact with rho = 1 / W_nn:
+//!     a   = lambda_n - rho w_n,             F_n = lambda_n - max(0, a)
+//!     z   = lambda_t - rho w_t,             F_t = lambda_t - P_B(mu max(0, a)) (z)
+//! P_B(b) the projection on the disc of radius b (Alart & Curnier 1991). F(lambda) = 0 exactly
+//! when 0 <= lambda_n _|_ w_n >= 0, ||lambda_t|| <= mu lambda_n, w_t = 0 while
+//! ||lambda_t|| < mu lambda_n and w_t = -gamma lambda_t (gamma >= 0) at the cone's edge: the
+//! lagged-cone QP's fixed point, exact Coulomb. F is piecewise smooth; its generalised
+//! Jacobian G (the derivative of the active piece) gives the Newton step G dl = -F, damped by
+//! an Armijo line search on 1/2 ||F||^2. Near the solution convergence is quadratic; the step
+//! reports its residual and whether it met the tolerance, and the caller checks the result.
+//!
+//! (N, r, mu, lambda start) => (lambda, converged)
+
+use super::Contact;
+use super::dense::DenseLu;
+
+/// Scratch of the Newton iteration, reused from step to step.
+#[derive(Default)]
+pub(crate) struct NewtonScratch {
+    w: Vec<f64>,
+    f: Vec<f64>,
+    rho: Vec<f64>,
+    trial: Vec<f64>,
+    trial_w: Vec<f64>,
+    trial_f: Vec<f64>,
+    /// G, kept for the damped step (the LU overwrites its copy).
+    g: Vec<f64>,
+    lu: DenseLu,
+}
+
+/// Outcome of the Newton iteration.
+pub(crate) struct NewtonResult {
+    /// The residual met the tolerance.
+    pub converged: bool,
+    /// Newton steps taken.
+    pub iterations: u32,
+}
+
+/// w = W lambda + r, W = N + R (R = eps diag N).
+fn velocity(n_mat: &[f64], r: &[f64], eps: f64, lambda: &[f64], w: &mut Vec<f64>) {
+    let dim = r.len();
+    w.clear();
+    w.extend_from_slice(r);
+    for (j, l) in lambda.iter().enumerate() {
+        if *l == 0.0 {
+            continue;
+        }
+        let col = &n_mat[j * dim..(j + 1) * dim];
+        for (wk, nk) in w.iter_mut().zip(col) {
+            *wk += nk * l;
+        }
+        w[j] += eps * n_mat[j * dim + j] * l;
+    }
+}
+
+/// F(lambda) given w; returns max_i |F_i| / rho_i, the residual as a velocity (m/s): F_n =
+/// rho w_n on an active contact.
+fn residual(contacts: &[Contact], rho: &[f64], lambda: &[f64], w: &[f64], f: &mut Vec<f64>) -> f64 {
+    f.clear();
+    let mut norm = 0.0f64;
+    for (i, c) in contacts.iter().enumerate() {
+        let k = 3 * i;
+        let a = lambda[k] - rho[i] * w[k];
+        let fn_ = lambda[k] - a.max(0.0);
+        let (z1, z2) = (
+            lambda[k + 1] - rho[i] * w[k + 1],
+            lambda[k + 2] - rho[i] * w[k + 2],
+        );
+        let b = c.friction * a.max(0.0);
+        let zn = z1.hypot(z2);
+        let (p1, p2) = if zn <= b {
+            (z1, z2)
+        } else if zn > 0.0 {
+            (b * z1 / zn, b * z2 / zn)
+        } else {
+            (0.0, 0.0)
+        };
+        let (f1, f2) = (lambda[k + 1] - p1, lambda[k + 2] - p2);
+        f.extend_from_slice(&[fn_, f1, f2]);
+        norm = norm.max(fn_.abs().max(f1.abs()).max(f2.abs()) / rho[i]);
+    }
+    norm
+}
+
+/// Armijo line search along `s.lu.rhs` on psi = 1/2 ||F||^2 (a descent direction): accepts
+/// the first step length 2^-k with psi decreasing by 2e-4 of its slope, updating `lambda`,
+/// `s.w`, `s.f` and `norm`. False if none of 12 halvings does.
+#[allow(clippy::too_many_arguments)]
+fn line_search(
+    n_mat: &[f64],
+    r: &[f64],
+    contacts: &[Contact],
+    eps: f64,
+    psi: f64,
+    s: &mut NewtonScratch,
+    lambda: &mut [f64],
+    norm: &mut f64,
+) -> bool {
+    let mut alpha = 1.0;
+    for _ in 0..12 {
+        s.trial.clear();
+        s.trial
+            .extend(lambda.iter().zip(&s.lu.rhs).map(|(l, d)| l + alpha * d));
+        velocity(n_mat, r, eps, &s.trial, &mut s.trial_w);
+        let trial_norm = residual(contacts, &s.rho, &s.trial, &s.trial_w, &mut s.trial_f);
+        let trial_psi = s.trial_f.iter().map(|x| x * x).sum::<f64>();
+        if trial_psi <= (1.0 - 2e-4 * alpha) * psi {
+            lambda.copy_from_slice(&s.trial);
+            std::mem::swap(&mut s.w, &mut s.trial_w);
+            std::mem::swap(&mut s.f, &mut s.trial_f);
+            *norm = trial_norm;
+            return true;
+        }
+        alpha *= 0.5;
+    }
+    false
+}
+
+/// Newton iteration from `lambda` (in: the start, out: the last iterate), at most
+/// `max_iterations` steps, until max_i |F_i| / rho_i <= `tolerance` (m/s: the contact
+/// velocities are then within it of the exact Coulomb solution's).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve(
+    n_mat: &[f64],
+    r: &[f64],
+    contacts: &[Contact],
+    eps: f64,
+    max_iterations: u32,
+    tolerance: f64,
+    s: &mut NewtonScratch,
+    lambda: &mut [f64],
+) -> NewtonResult {
+    let dim = r.len();
+    let m = contacts.len();
+    let entry = |k: usize, j: usize| {
+        n_mat[j * dim + k]
+            + if j == k {
+                eps * n_mat[k * dim + k]
+            } else {
+                0.0
+            }
+    };
+    s.rho.clear();
+    s.rho
+        .extend((0..m).map(|i| 1.0 / entry(3 * i, 3 * i).max(1e-300)));
+    velocity(n_mat, r, eps, lambda, &mut s.w);
+    let mut norm = residual(contacts, &s.rho, lambda, &s.w, &mut s.f);
+    let mut result = NewtonResult {
+        converged: norm <= tolerance,
+        iterations: 0,
+    };
+    while !result.converged && result.iterations < max_iterations {
+        result.iterations += 1;
+        // Generalised Jacobian G (column-major) and the right-hand side -F.
+        s.lu.reset(dim);
+        for (i, c) in contacts.iter().enumerate() {
+            let k = 3 * i;
+            let rho = s.rho[i];
+            let mu = c.friction;
+            let a = lambda[k] - rho * s.w[k];
+            // Normal row: rho W_n. if a > 0, else the identity row.
+            for j in 0..dim {
+                s.lu.a[j * dim + k] = if a > 0.0 {
+                    rho * entry(k, j)
+                } else if j == k {
+                    1.0
+                } else {
+                    0.0
+                };
+            }
+            let (z1, z2) = (
+                lambda[k + 1] - rho * s.w[k + 1],
+                lambda[k + 2] - rho * s.w[k + 2],
+            );
+            let b = mu * a.max(0.0);
+            let zn = z1.hypot(z2);
+            for j in 0..dim {
+                let e = |row: usize| if j == row { 1.0 } else { 0.0 };
+                let (g1, g2) = if zn <= b && b > 0.0 {
+                    // Stick: F_t = rho w_t.
+                    (rho * entry(k + 1, j), rho * entry(k + 2, j))
+                } else if b > 0.0 {
+                    // Slide: F_t = lambda_t - b z/|z|.
+                    let (u1, u2) = (z1 / zn, z2 / zn);
+                    let dz1 = e(k + 1) - rho * entry(k + 1, j);
+                    let dz2 = e(k + 2) - rho * entry(k + 2, j);
+                    let db = mu * (e(k) - rho * entry(k, j));
+                    let proj = u1 * dz1 + u2 * dz2;
+                    let q = b / zn;
+                    (
+                        e(k + 1) - u1 * db - q * (dz1 - u1 * proj),
+                        e(k + 2) - u2 * db - q * (dz2 - u2 * proj),
+                    )
+                } else {
+                    // No friction bound: F_t = lambda_t.
+                    (e(k + 1), e(k + 2))
+                };
+                s.lu.a[j * dim + k + 1] = g1;
+                s.lu.a[j * dim + k + 2] = g2;
+            }
+        }
+        s.lu.rhs.extend(s.f.iter().map(|x| -x));
+        s.g.clear();
+        s.g.extend_from_slice(&s.lu.a);
+        let psi = s.f.iter().map(|x| x * x).sum::<f64>();
+        let mut accepted =
+            s.lu.solve(dim) && line_search(n_mat, r, contacts, eps, psi, s, lambda, &mut norm);
+        if !accepted {
+            // Near a kink, or with G nearly singular (the contacts of one rigid edge), the
+            // Newton direction may not descend: take the Levenberg-Marquardt step
+            // (G^T G + tau I) d = -G^T F instead, which always does for small enough steps.
+            let trace: f64 = (0..dim)
+                .map(|j| (0..dim).map(|k| s.g[j * dim + k].powi(2)).sum::<f64>())
+                .sum();
+            let tau = 1e-6 * trace / dim as f64;
+            s.lu.reset(dim);
+            for j in 0..dim {
+                for i in 0..dim {
+                    let gtg: f64 = (0..dim).map(|k| s.g[i * dim + k] * s.g[j * dim + k]).sum();
+                    s.lu.a[j * dim + i] = gtg + if i == j { tau } else { 0.0 };
+                }
+            }
+            for i in 0..dim {
+                let gtf: f64 = (0..dim).map(|k| s.g[i * dim + k] * s.f[k]).sum();
+                s.lu.rhs.push(-gtf);
+            }
+            accepted =
+                s.lu.solve(dim) && line_search(n_mat, r, contacts, eps, psi, s, lambda, &mut norm);
+        }
+        if !accepted {
+            break;
+        }
+        result.converged = norm <= tolerance;
+    }
+    result
+}
