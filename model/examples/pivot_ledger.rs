@@ -98,7 +98,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let speed = (x1 - x0) / (t1 - t0);
         let eta_sim = ratios.iter().sum::<f64>() / ratios.len().max(1) as f64;
         println!(
-            "{h:.5}  {:>11.3}   {eta_sim:.5}   {:>8.5}   {:>8.5}   {:>8.5}   {:>10.2e}",
+            "{h:.5}  {:>11.2e}   {eta_sim:.5}   {:>8.5}   {:>8.5}   {:>8.5}   {:>10.2e}",
             100.0 * (speed / cycle.speed - 1.0),
             impact / faces,
             closed / faces,

@@ -27,11 +27,85 @@ pub struct Sample {
     pub contacts: usize,
     /// Roll angle so far (integrated from w), rad; not written to the CSV.
     pub roll_angle_rad: f64,
+    /// The energy ledger at this sample, J.
+    pub energy: Ledger,
+}
+
+/// The energy ledger of a rollout at one instant, J. Kinetic, gravitational and spring energy
+/// (the engine's springs and the suspension's) now; the works are summed from the start:
+/// `contact_work` of the contact impulses, `drive_work` of the moving rest point or strings
+/// (the work of the suspension's forces less the change of its elastic energy), and
+/// `remainder`, the change of the total energy that no work explains: the integrator's error.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Ledger {
+    /// 1/2 m v^2 + 1/2 w . I w over the bodies.
+    pub kinetic: f64,
+    /// -m g . x over the bodies.
+    pub gravity: f64,
+    /// Elastic energy of the springs and strings.
+    pub spring: f64,
+    /// Work of the contact impulses since the start.
+    pub contact_work: f64,
+    /// Work of the drive since the start.
+    pub drive_work: f64,
+    /// Unexplained change of the total energy since the start.
+    pub remainder: f64,
 }
 
 /// The trajectory CSV header.
-pub const TRAJECTORY_HEADER: &str =
-    "t,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass_x,mass_y,mass_z,face,contacts";
+pub const TRAJECTORY_HEADER: &str = "t,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass_x,mass_y,mass_z,\
+     face,contacts,kinetic_j,gravity_j,spring_j,contact_work_j,drive_work_j,remainder_j";
+
+/// Accumulates the [`Ledger`] step by step.
+struct LedgerAccount {
+    start_total: f64,
+    start_suspension: f64,
+    contact_work: f64,
+    applied_work: f64,
+}
+
+impl LedgerAccount {
+    /// The suspension's elastic energy in `state`, J.
+    fn suspension(robot: &Robot, state: &polyroll_engine::State) -> f64 {
+        robot
+            .drive
+            .as_ref()
+            .map_or(0.0, |d| d.forces(state.time, state).4)
+    }
+
+    fn new(robot: &Robot, world: &World) -> Self {
+        let e = world.energy();
+        let suspension = Self::suspension(robot, world.state());
+        Self {
+            start_total: e.total() + suspension,
+            start_suspension: suspension,
+            contact_work: 0.0,
+            applied_work: 0.0,
+        }
+    }
+
+    fn record(&mut self, stats: &polyroll_engine::StepStats) {
+        self.contact_work += stats.contact_work;
+        self.applied_work += stats.applied_work;
+    }
+
+    fn ledger(&self, robot: &Robot, world: &World) -> Ledger {
+        let e = world.energy();
+        let suspension = Self::suspension(robot, world.state());
+        // The callbacks' work is the suspension's: its elastic part is -(change of its
+        // energy), the rest the drive's.
+        let drive_work = self.applied_work + (suspension - self.start_suspension);
+        let total = e.total() + suspension;
+        Ledger {
+            kinetic: e.kinetic,
+            gravity: e.gravity,
+            spring: e.spring + suspension,
+            contact_work: self.contact_work,
+            drive_work,
+            remainder: total - self.start_total - self.contact_work - drive_work,
+        }
+    }
+}
 
 /// A finished rollout.
 #[derive(Debug, Clone)]
@@ -64,10 +138,12 @@ pub fn run_with(
     let mut metrics = Metrics::new(robot, world.state());
     let every = (1.0 / (robot.config.sim.sample_rate * dt)).round().max(1.0) as u64;
     let mut trajectory = Vec::new();
+    let mut ledger = LedgerAccount::new(robot, &world);
     let start = std::time::Instant::now();
     for k in 0..steps {
         let stats = *world.step(dt)?;
         metrics.record(robot, world.state(), dt, &stats);
+        ledger.record(&stats);
         if record && (k + 1) % every == 0 {
             let s = world.state();
             let f = &s.bodies[robot.frame.0];
@@ -92,6 +168,7 @@ pub fn run_with(
                     .face_index(f.orientation, robot.ground_normal),
                 contacts: world.stats().contacts,
                 roll_angle_rad: metrics.roll_angle(),
+                energy: ledger.ledger(robot, &world),
             });
         }
     }
@@ -118,7 +195,18 @@ pub fn trajectory_csv(samples: &[Sample]) -> String {
             .map(|x| format!("{x}"))
             .collect();
         out.push_str(&nums.join(","));
-        out.push_str(&format!(",{},{}\n", s.face, s.contacts));
+        let e = &s.energy;
+        out.push_str(&format!(
+            ",{},{},{},{},{},{},{},{}\n",
+            s.face,
+            s.contacts,
+            e.kinetic,
+            e.gravity,
+            e.spring,
+            e.contact_work,
+            e.drive_work,
+            e.remainder
+        ));
     }
     out
 }

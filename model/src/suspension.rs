@@ -139,8 +139,10 @@ impl FaceReference {
 
 impl Drive {
     /// Forces: (on the mass at its centre, on the frame, torque on the frame about its centre of
-    /// mass), world frame, N and N m. Also the largest single spring or string force, N.
-    pub fn forces(&self, t: f64, state: &State) -> (DVec3, DVec3, DVec3, f64) {
+    /// mass), world frame, N and N m. Also the largest single spring or string force, N, and
+    /// the elastic energy of the springs, J (1/2 k |x_m - x_rest|^2, or 1/2 k s^2 summed over
+    /// the taut strings' stretches s).
+    pub fn forces(&self, t: f64, state: &State) -> (DVec3, DVec3, DVec3, f64, f64) {
         let f = &state.bodies[self.frame];
         let m = &state.bodies[self.mass];
         let (q, qd) = self.ellipse.offset_and_velocity(t);
@@ -169,7 +171,14 @@ impl Drive {
                 } else {
                     o * self.centre
                 };
-                (on_mass, -on_mass, arm.cross(-on_mass), on_mass.length())
+                let energy = 0.5 * *stiffness * (m.position - rest).length_squared();
+                (
+                    on_mass,
+                    -on_mass,
+                    arm.cross(-on_mass),
+                    on_mass.length(),
+                    energy,
+                )
             }
             Suspension::Strings {
                 anchors,
@@ -197,6 +206,7 @@ impl Drive {
                     &*buffer
                 });
                 let (mut on_mass, mut torque, mut max_t) = (DVec3::ZERO, DVec3::ZERO, 0.0f64);
+                let mut energy = 0.0;
                 for (i, (a, u)) in anchors.iter().zip(exits).enumerate() {
                     // Servo-set string length: scheduled, or for the drive path (frame
                     // coordinates).
@@ -224,10 +234,11 @@ impl Drive {
                         continue;
                     }
                     max_t = max_t.max(tension);
+                    energy += 0.5 * stiffness * stretch * stretch;
                     on_mass += tension * dir;
                     torque += (aw - f.position).cross(-tension * dir);
                 }
-                (on_mass, -on_mass, torque, max_t)
+                (on_mass, -on_mass, torque, max_t, energy)
             }
         }
     }
@@ -302,7 +313,7 @@ impl Drive {
 
     /// Adds the suspension's wrenches for time `t` to `wrenches` (an engine force callback).
     pub fn apply(&self, t: f64, state: &State, wrenches: &mut [Wrench]) {
-        let (on_mass, on_frame, torque, _) = self.forces(t, state);
+        let (on_mass, on_frame, torque, _, _) = self.forces(t, state);
         wrenches[self.mass].force += on_mass;
         wrenches[self.frame].force += on_frame;
         wrenches[self.frame].torque += torque;

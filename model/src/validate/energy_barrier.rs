@@ -1,6 +1,6 @@
 //! `energy_barrier`: a uniform solid prism at rest on a face of flat ground, set turning about
 //! its front edge at spin w: the smallest w that rolls it over the edge, found by bisection on
-//! the rollouts, vs 1/2 I_E w*^2 = m g (R - r_i) (2 %); and, at the bracket's ends (3 % below
+//! the rollouts, vs 1/2 I_E w*^2 = m g (R - r_i) (1 %); and, at the bracket's ends (1 % below
 //! and above w*), that it rocks back and rolls over.
 //!
 //! A rollout "rolls over" once the face the frame rests on changes (the centroid passed over
@@ -23,7 +23,7 @@ const MU: f64 = 1.5;
 /// Longest rollout, s (a spin within 0.1 % of w* decides in about 1 s).
 const LIMIT: f64 = 4.0;
 /// The bracket, in units of w*.
-const BRACKET: (f64, f64) = (0.97, 1.03);
+const BRACKET: (f64, f64) = (0.99, 1.01);
 
 /// (sides, quick).
 const SPECS: [(usize, bool); 5] = [(4, false), (5, false), (6, true), (8, false), (10, false)];
@@ -74,7 +74,7 @@ fn rolls_over(ctx: &mut Context, sides: usize, w0: f64) -> Result<bool, ModelErr
     let mut world = Probe::world(&robot)?;
     let bottom = robot.geometry.bottom_face();
     for _ in 0..ctx.steps(LIMIT) {
-        world.step(ctx.dt)?;
+        ctx.step(&mut world)?;
         let s = world.state();
         if robot
             .geometry
@@ -124,7 +124,7 @@ fn case(sides: usize) -> Result<Case, ModelError> {
                 "rad/s",
                 w_star,
                 b.estimate.unwrap_or(f64::NAN),
-                Tolerance::relative(0.02),
+                Tolerance::relative(0.01),
             )
             .plotted(PANEL, SERIES, sides as f64);
             if b.estimate.is_none() {

@@ -160,7 +160,7 @@ fn case(sides: usize, slope_deg: f64, mu: f64) -> Case {
             let mut world = Probe::world(&robot)?;
             let (mut tilt, mut creep) = (0.0f64, 0.0f64);
             for _ in 0..ctx.steps(DURATION) {
-                world.step(ctx.dt)?;
+                ctx.step(&mut world)?;
                 tilt = tilt.max(probe.tilt(world.state()));
                 creep = creep.max(probe.along_slope(world.state()).0.abs());
             }

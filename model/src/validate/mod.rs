@@ -139,6 +139,15 @@ pub struct Context {
     /// Quick or full.
     pub level: Level,
     rollouts: usize,
+    solver: SolverRecord,
+}
+
+/// What the contact solves of a case's rollouts reported.
+#[derive(Debug, Clone, Copy, Default)]
+struct SolverRecord {
+    not_converged_steps: u64,
+    max_cone_violation: f64,
+    max_complementarity: f64,
 }
 
 impl Context {
@@ -148,6 +157,19 @@ impl Context {
         c.sim.dt = self.dt;
         self.rollouts += 1;
         Robot::build(&c)
+    }
+
+    /// One step of `dt` of `world`, its solver statistics recorded for the case's row.
+    pub fn step(
+        &mut self,
+        world: &mut polyroll_engine::World,
+    ) -> Result<polyroll_engine::StepStats, ModelError> {
+        let stats = *world.step(self.dt)?;
+        let r = &mut self.solver;
+        r.not_converged_steps += u64::from(stats.not_converged > 0);
+        r.max_cone_violation = r.max_cone_violation.max(stats.max_cone_violation);
+        r.max_complementarity = r.max_complementarity.max(stats.max_complementarity);
+        Ok(stats)
     }
 
     /// Steps of `dt` that cover `duration` s (a quotient within 1e-9 of an integer counts as
@@ -205,6 +227,7 @@ impl Case {
             dt,
             level,
             rollouts: 0,
+            solver: SolverRecord::default(),
         };
         let start = Instant::now();
         let checks = (self.runner)(&mut ctx);
@@ -240,6 +263,9 @@ impl Case {
                 parameters: self.parameters.clone(),
                 config: config.clone(),
                 rollouts: ctx.rollouts,
+                solver_not_converged_steps: ctx.solver.not_converged_steps,
+                max_cone_violation: ctx.solver.max_cone_violation,
+                max_complementarity: ctx.solver.max_complementarity,
                 wall_time_s: wall,
                 plot: check.plot,
             }

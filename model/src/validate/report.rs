@@ -282,6 +282,12 @@ pub struct CaseResult {
     pub config: Option<String>,
     /// Rollouts the case ran at this step (all its rows share them).
     pub rollouts: usize,
+    /// Steps of the case's rollouts whose contact solve did not converge.
+    pub solver_not_converged_steps: u64,
+    /// Largest friction-cone violation of any accepted impulse, N s.
+    pub max_cone_violation: f64,
+    /// Largest complementarity |lambda_n w_n| of any accepted impulse, N s m/s.
+    pub max_complementarity: f64,
     /// Wall time of the case at this step, s (all its rows share it).
     pub wall_time_s: f64,
     /// Where the simulated value goes in the family's figure (not serialised).

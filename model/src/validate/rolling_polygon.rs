@@ -1,18 +1,23 @@
-//! `rolling_polygon`: passive uniform solid prisms (n = 5, 6, 8, 10) rolling down slopes inside
-//! the rimless wheel's valid window (a steady cycle exists and the stance normal force stays
-//! positive; friction 1.2 covers stance and impact). Each rollout starts at the steady cycle's
-//! post-impact state: the prism on a face, turning at w0 about its front edge.
+//! `rolling_polygon`: passive uniform solid prisms (n = 6, 8, 10, 12) rolling down slopes
+//! across the rimless wheel's valid window, from 0.5 deg above the smallest slope with a
+//! steady cycle to where the stance normal force would vanish (friction 1.2 covers stance and
+//! impact).
 //!
-//! - Steady speed along the slope, the mean over the face changes after the first few, vs
-//!   v = l / T (2 %).
-//! - Impact ratio eta = w+ / w-: the spin about the axis just before and just after each impact
-//!   (the impact steps are those whose normal impulse exceeds twice the weight's, m g h), vs
-//!   (I_c + m R^2 cos 2 alpha) / I_E (2 %).
-//! - The smallest slope for continuous rolling, by bisection on the slope (± 0.3 deg): each
-//!   rollout starts at the post-impact spin of the steady cycle at the bracket's upper end and
-//!   "keeps rolling" if it completes enough face changes (the spin's approach to the cycle is
-//!   geometric, ratio eta^2 per step) without ever turning back; and, at the bracket's lower end,
-//!   1.5 deg below the closed form, that it stops.
+//! - Steady speed along the slope vs v = l / T (1 % at 1 ms, 2 % at larger steps). Each
+//!   rollout starts at rest on a face with a push that just vaults the first edge: a spin
+//!   about the front edge 2 % above the one whose energy lifts the centroid over it,
+//!   1/2 I_E w^2 = m g R (1 - cos(alpha - gamma)). The speed is the mean over 20 face changes
+//!   after the approach to the cycle has settled (it is geometric, ratio eta^2 per face: the
+//!   settling faces bring it within 0.1 %).
+//! - Impact ratio eta = w+ / w- (0.5 %): measured at each localised impact as
+//!   sqrt(T+ / T-), T the kinetic energy just before and after (for a body turning about an
+//!   edge T = 1/2 I_E w^2); with an engine that does not localise impacts, from the spin at the
+//!   ends of the steps whose normal impulse exceeds twice the weight's, 2 m g h.
+//! - The smallest slope for continuous rolling, by bisection on the slope (3 %): each rollout
+//!   starts at the post-impact spin of the steady cycle at the bracket's upper end and "keeps
+//!   rolling" if it completes enough face changes without ever turning back; and the
+//!   outcomes 0.5 deg below (stops) and above (keeps rolling) the closed form, which an engine
+//!   that loses or gains energy fails.
 
 use super::bisect::bisect;
 use super::closed_form::{G, RimlessWheel};
@@ -26,29 +31,30 @@ const EDGE: f64 = 0.2;
 const MASS: f64 = 1.0;
 const MU: f64 = 1.2;
 
-/// Steady-speed cases: (sides, slope deg, quick). The valid windows (a cycle exists / the
-/// stance normal force stays positive) are n = 5: 12.3-15.8 deg, 6: 6.6-16.5, 8: 2.6-15.7,
-/// 10: 1.3-14.2. The slopes keep 3 deg or more above the lower end (the pentagon's window is
-/// narrower): there the speed depends steeply on the energy the stance keeps, and the engine's
-/// first-order losses (about 1 % at 1 ms) grow to 2-3 % within 1.5 deg of it.
-const SPEEDS: [(usize, f64, bool); 9] = [
-    (5, 14.0, false),
-    (6, 10.0, false),
-    (6, 13.0, false),
-    (8, 6.0, false),
-    (8, 10.0, true),
-    (8, 13.0, false),
-    (10, 5.0, false),
-    (10, 8.0, false),
-    (10, 11.0, false),
-];
+/// Sides of the steady-speed and minimum-slope cases, and whether the quick level runs them.
+const SIDES: [(usize, bool); 4] = [(6, false), (8, true), (10, false), (12, false)];
 
-/// Minimum-slope cases: (sides, quick).
-const MIN_SLOPES: [(usize, bool); 4] = [(5, false), (6, false), (8, true), (10, false)];
+/// Steady-speed slopes of an n-gon, deg: 0.5 above the smallest slope with a cycle, the middle
+/// of the window, and 0.5 below the largest slope without a hop (the quick level runs the
+/// middle one).
+fn speed_slopes(sides: usize) -> [f64; 3] {
+    let w = wheel(sides);
+    let (lo, hi) = (
+        w.min_slope().to_degrees() + 0.5,
+        w.max_slope_without_hop().to_degrees() - 0.5,
+    );
+    let round = |x: f64| (x * 100.0).round() / 100.0;
+    [round(lo), round(0.5 * (lo + hi)), round(hi)]
+}
+
+/// Relative tolerance of the steady speed at step `dt`: 1 % at 1 ms and below, 2 % above.
+fn speed_tolerance(dt: f64) -> f64 {
+    if dt <= 1.0001e-3 { 0.01 } else { 0.02 }
+}
 
 /// The minimum-slope bracket: the closed form +- this, deg (below: at most half the closed
 /// form, so the slope stays downhill).
-const BRACKET_DEG: f64 = 1.5;
+const BRACKET_DEG: f64 = 0.5;
 
 pub(super) const SPEED_PANEL: &str = "rolling_speed";
 pub(super) const ETA_PANEL: &str = "rolling_eta";
@@ -70,7 +76,7 @@ fn speed_series(sides: usize) -> String {
 
 /// The analytic steady speed vs slope (deg) over the valid window, for `label`.
 pub(super) fn speed_curve(label: &str) -> Option<Vec<(f64, f64)>> {
-    let &(sides, _, _) = SPEEDS.iter().find(|s| speed_series(s.0) == label)?;
+    let &(sides, _) = SIDES.iter().find(|s| speed_series(s.0) == label)?;
     let w = wheel(sides);
     let (lo, hi) = (
         w.min_slope().to_degrees() + 0.05,
@@ -93,21 +99,23 @@ pub(super) fn eta_curve() -> Vec<(f64, f64)> {
         .collect()
 }
 
-/// The smallest slope (deg) vs n, n = 5..=12.
+/// The smallest slope (deg) vs n, n = 6..=12.
 pub(super) fn min_slope_curve() -> Vec<(f64, f64)> {
-    (5..=12)
+    (6..=12)
         .map(|n| (n as f64, wheel(n).min_slope().to_degrees()))
         .collect()
 }
 
 pub(super) fn cases(level: Level) -> Result<Vec<Case>, ModelError> {
     let mut out = Vec::new();
-    for &(sides, slope, quick) in &SPEEDS {
-        if quick || level == Level::Full {
-            out.push(speed_case(sides, slope)?);
+    for &(sides, quick) in &SIDES {
+        for (k, slope) in speed_slopes(sides).into_iter().enumerate() {
+            if (quick && k == 1) || level == Level::Full {
+                out.push(speed_case(sides, slope)?);
+            }
         }
     }
-    for &(sides, quick) in &MIN_SLOPES {
+    for &(sides, quick) in &SIDES {
         if quick || level == Level::Full {
             out.push(min_slope_case(sides)?);
         }
@@ -128,10 +136,10 @@ fn config(
 }
 
 /// What a rolling rollout recorded: face changes (time s, position along the slope m) and
-/// impacts (spin just before, just after, rad/s).
+/// impact ratios w+/w- in the order of the impacts.
 struct Rolling {
     changes: Vec<(f64, f64)>,
-    impacts: Vec<(f64, f64)>,
+    impacts: Vec<f64>,
     turned_back: bool,
 }
 
@@ -155,18 +163,25 @@ fn roll(
     let (mut spin_before, mut in_impact) = (probe.spin(world.state()), false);
     let mut spin_prev = spin_before;
     while out.changes.len() < faces && world.state().time < limit {
-        world.step(ctx.dt)?;
+        let stats = ctx.step(&mut world)?;
         let s = world.state();
         let spin = probe.spin(s);
-        let normal = world.step_normal_impulse();
-        let impulsive = normal > 2.0 * weight_impulse;
-        if impulsive && !in_impact {
-            spin_before = spin_prev;
+        if stats.impacts > 0 {
+            // Localised: the kinetic energy just before and after, T = 1/2 I_E w^2.
+            let [before, after] = stats.impact_kinetic;
+            out.impacts.push((after / before).sqrt());
+        } else {
+            // Not localised (an engine without it): the spin at the ends of the impulsive
+            // steps.
+            let impulsive = world.step_normal_impulse() > 2.0 * weight_impulse;
+            if impulsive && !in_impact {
+                spin_before = spin_prev;
+            }
+            if !impulsive && in_impact {
+                out.impacts.push(spin_prev / spin_before);
+            }
+            in_impact = impulsive;
         }
-        if !impulsive && in_impact {
-            out.impacts.push((spin_before, spin_prev));
-        }
-        in_impact = impulsive;
         spin_prev = spin;
         if spin < 0.0 {
             out.turned_back = true;
@@ -183,25 +198,49 @@ fn roll(
     Ok(out)
 }
 
+/// The spin about the front edge that lifts the centroid over it with 2 % to spare, rad/s:
+/// 1/2 I_E w^2 = m g R (1 - cos(alpha - gamma)) on slope `gamma` (rad).
+fn vaulting_spin(w: &RimlessWheel, gamma: f64) -> f64 {
+    let barrier = MASS * G * w.spoke() * (1.0 - (w.alpha() - gamma).cos());
+    1.02 * w.roll_over_spin(MASS, barrier)
+}
+
+/// Faces for the approach to the steady cycle (geometric, ratio eta^2 per face, in w^2) to
+/// come within 0.1 % of the speed from a start at rest: eta^(2k) <= 2e-3, at least 4.
+fn settling_faces(w: &RimlessWheel) -> usize {
+    let eta2 = w.impact_ratio().powi(2);
+    ((2e-3f64).ln() / eta2.ln()).ceil().max(4.0) as usize
+}
+
 fn speed_case(sides: usize, slope_deg: f64) -> Result<Case, ModelError> {
     let w = wheel(sides);
-    let cycle = w.steady_cycle(slope_deg.to_radians()).ok_or_else(|| {
+    let gamma = slope_deg.to_radians();
+    let cycle = w.steady_cycle(gamma).ok_or_else(|| {
         ModelError::Inconsistent(format!(
             "no steady cycle for n = {sides} at {slope_deg} deg"
         ))
     })?;
     let eta = w.impact_ratio();
-    let c = config(sides, slope_deg, cycle.w_after, 30.0)?;
+    let w0 = vaulting_spin(&w, gamma);
+    let (settle, measure) = (settling_faces(&w), 20);
+    // The first faces are slower than the cycle's: allow three periods a face, plus a second.
+    let limit = 3.0 * (settle + measure) as f64 * cycle.period + 1.0;
+    let c = config(sides, slope_deg, w0, limit)?;
     let parameters = json!({
         "frame": Frame::prism(sides, EDGE),
         "mass_kg": MASS,
         "slope_deg": slope_deg,
         "friction": MU,
-        "initial_spin_rad_per_s": cycle.w_after,
+        "initial_spin_rad_per_s": w0,
         "steady_w_before_rad_per_s": cycle.w_before,
+        "steady_w_after_rad_per_s": cycle.w_after,
         "step_period_s": cycle.period,
+        "settling_faces": settle,
+        "measured_faces": measure,
         "valid_slopes_deg": [w.min_slope().to_degrees(), w.max_slope_without_hop().to_degrees()],
-        "measured": "mean speed between face changes after the first few; spin before and after each impact step",
+        "measured": "from rest with a push 2 % above the one that vaults the first edge: mean \
+                     speed over the measured faces after the settling ones; w+/w- at each \
+                     impact after them",
     });
     let run_config = c.clone();
     Ok(Case::new(
@@ -210,25 +249,15 @@ fn speed_case(sides: usize, slope_deg: f64) -> Result<Case, ModelError> {
         parameters,
         Some(c),
         move |ctx| {
-            let (settle, measure) = match ctx.level {
-                Level::Quick => (4, 10),
-                Level::Full => (5, 20),
-            };
-            let limit = 3.0 * (settle + measure) as f64 * cycle.period + 1.0;
             let r = roll(ctx, &run_config, settle + measure + 1, limit)?;
-            let speed = if r.changes.len() > settle + 1 {
+            let speed = if r.changes.len() > settle + measure {
                 let (t0, x0) = r.changes[settle];
-                let (t1, x1) = r.changes[r.changes.len() - 1];
+                let (t1, x1) = r.changes[settle + measure];
                 (x1 - x0) / (t1 - t0)
             } else {
                 f64::NAN
             };
-            let ratios: Vec<f64> = r
-                .impacts
-                .iter()
-                .skip(settle)
-                .map(|(before, after)| after / before)
-                .collect();
+            let ratios: Vec<f64> = r.impacts.iter().skip(settle).copied().collect();
             let eta_sim = if ratios.is_empty() {
                 f64::NAN
             } else {
@@ -239,7 +268,7 @@ fn speed_case(sides: usize, slope_deg: f64) -> Result<Case, ModelError> {
                 "m/s",
                 cycle.speed,
                 speed,
-                Tolerance::relative(0.02),
+                Tolerance::relative(speed_tolerance(ctx.dt)),
             )
             .plotted(SPEED_PANEL, &speed_series(sides), slope_deg);
             if speed.is_nan() {
@@ -254,7 +283,7 @@ fn speed_case(sides: usize, slope_deg: f64) -> Result<Case, ModelError> {
                 "",
                 eta,
                 eta_sim,
-                Tolerance::relative(0.02),
+                Tolerance::relative(0.005),
             )
             .plotted(ETA_PANEL, ETA_SERIES, sides as f64);
             if ratios.is_empty() {
@@ -298,8 +327,8 @@ fn min_slope_case(sides: usize) -> Result<Case, ModelError> {
         Some(c),
         move |ctx| {
             let steps = match ctx.level {
-                Level::Quick => 4,
-                Level::Full => 5,
+                Level::Quick => 6,
+                Level::Full => 7,
             };
             let b = bisect(lo, hi, steps, |slope| {
                 let c = config(sides, slope, start.w_after, limit)?;
@@ -312,7 +341,7 @@ fn min_slope_case(sides: usize) -> Result<Case, ModelError> {
                 "deg",
                 gamma_min,
                 b.estimate.unwrap_or(f64::NAN),
-                Tolerance::absolute(0.3),
+                Tolerance::relative(0.03),
             )
             .plotted(MIN_SLOPE_PANEL, MIN_SLOPE_SERIES, sides as f64);
             if b.estimate.is_none() {

@@ -120,7 +120,7 @@ fn case(spec: &Spec) -> Result<Case, ModelError> {
             let mut world = Probe::world(&robot)?;
             let mut at = f64::NAN;
             for _ in 0..ctx.steps(duration) {
-                world.step(ctx.dt)?;
+                ctx.step(&mut world)?;
                 if probe.lift(world.state()) > LIFT_THRESHOLD {
                     at = probe.mass_in_frame(world.state()).x;
                     break;

@@ -122,7 +122,7 @@ fn case(held: bool, stiffness: f64) -> Case {
             let mut world = Probe::world(&robot)?;
             let (mut t, mut x) = (Vec::new(), Vec::new());
             for _ in 0..ctx.steps(duration) {
-                world.step(ctx.dt)?;
+                ctx.step(&mut world)?;
                 let s = world.state();
                 if s.time > REST {
                     t.push(s.time);

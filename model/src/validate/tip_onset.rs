@@ -241,7 +241,7 @@ fn lifts(ctx: &mut Context, config: &Config) -> Result<bool, ModelError> {
     let probe = Probe::new(&robot);
     let mut world = Probe::world(&robot)?;
     for _ in 0..ctx.steps(config.sim.duration) {
-        world.step(ctx.dt)?;
+        ctx.step(&mut world)?;
         if probe.lift(world.state()) > LIFT_THRESHOLD {
             return Ok(true);
         }
@@ -291,7 +291,7 @@ fn first_event(ctx: &mut Context, config: &Config) -> Result<&'static str, Model
     let probe = Probe::new(&robot);
     let mut world = Probe::world(&robot)?;
     for _ in 0..ctx.steps(config.sim.duration) {
-        world.step(ctx.dt)?;
+        ctx.step(&mut world)?;
         let lift = probe.lift(world.state()) / LIFT_THRESHOLD;
         let slide = probe.slide(world.state()) / SLIDE_THRESHOLD;
         if lift > 1.0 || slide > 1.0 {
