@@ -110,3 +110,90 @@ pub fn resting_problem(
     );
     (w.impulse_problem(), memory)
 }
+
+/// The names of the built-in presets.
+pub fn preset_names() -> Vec<&'static str> {
+    polyroll_model::presets::PRESETS
+        .iter()
+        .map(|(n, _, _)| *n)
+        .collect()
+}
+
+/// The robot of preset `name` at step `dt`, built through the model (as `polyroll simulate`
+/// builds it), stepped for `settle` s: its world and its step.
+pub fn preset_world(name: &str, dt: f64, settle: f64) -> World {
+    let config = polyroll_model::presets::preset(name, &[format!("sim.dt={dt}")]).expect("preset");
+    let robot = polyroll_model::Robot::build(&config).expect("robot");
+    let mut w = World::new(robot.model.clone(), robot.state.clone()).expect("world");
+    w.run(dt, (settle / dt).round() as usize).expect("steps");
+    w
+}
+
+/// The modes of a solved contact set: every pushing contact sticks, every one slides (its
+/// friction at the cone's edge), or both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Kind {
+    /// Every pushing contact sticks.
+    Stick,
+    /// Every pushing contact slides.
+    Slide,
+    /// Some stick, some slide.
+    Mixed,
+}
+
+impl Kind {
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Stick => "stick",
+            Kind::Slide => "slide",
+            Kind::Mixed => "mixed",
+        }
+    }
+}
+
+/// The kind of the impulses `lambda` (3 per contact) of `problem`, if any contact pushes.
+pub fn kind_of(problem: &ImpulseProblem, lambda: &[f64]) -> Option<Kind> {
+    let (mut stick, mut slide) = (0, 0);
+    for (c, l) in problem.contacts.iter().zip(lambda.chunks(3)) {
+        if l[0] <= 0.0 {
+            continue;
+        }
+        if c.friction > 0.0 && l[1].hypot(l[2]) >= c.friction * l[0] * (1.0 - 1e-6) {
+            slide += 1;
+        } else {
+            stick += 1;
+        }
+    }
+    match (stick, slide) {
+        (0, 0) => None,
+        (_, 0) => Some(Kind::Stick),
+        (0, _) => Some(Kind::Slide),
+        _ => Some(Kind::Mixed),
+    }
+}
+
+/// Impulse problems met while stepping preset `name` at `dt` for `duration` s (after 2 s),
+/// the first of each (contact count, kind), with the warm start the step had.
+pub fn harvest(
+    name: &str,
+    dt: f64,
+    duration: f64,
+) -> Vec<(usize, Kind, ImpulseProblem, Vec<polyroll_engine::ContactMemory>)> {
+    let mut w = preset_world(name, dt, 2.0);
+    let mut out: Vec<(usize, Kind, ImpulseProblem, Vec<polyroll_engine::ContactMemory>)> =
+        Vec::new();
+    for _ in 0..(duration / dt).round() as usize {
+        let memory = w.state().contacts.clone();
+        w.step(dt).expect("step");
+        let problem = w.impulse_problem();
+        let n = problem.contacts.len();
+        if let Some(kind) = kind_of(&problem, w.workspace().impulses()) {
+            if !out.iter().any(|(m, k, _, _)| *m == n && *k == kind) {
+                out.push((n, kind, problem, memory));
+            }
+        }
+    }
+    out.sort_by_key(|(n, k, _, _)| (*n, *k as usize));
+    out
+}

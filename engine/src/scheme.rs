@@ -92,7 +92,7 @@ impl Default for Stepping {
             scheme: Scheme::Midpoint,
             localize_impacts: true,
             max_impacts_per_step: 3,
-            gap_tolerance: 1e-7,
+            gap_tolerance: 1e-6,
             impact_speed: 0.05,
         }
     }

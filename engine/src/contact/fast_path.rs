@@ -51,8 +51,10 @@ pub(crate) struct FastPathResult {
     pub refusal: Option<Refusal>,
 }
 
-/// Relative tolerance on the slip direction of a sliding contact.
-const DIRECTION_TOLERANCE: f64 = 1e-9;
+/// Relative tolerance on the slip direction of a sliding contact: the friction impulse may be
+/// this far (rad) from opposing the slip, as far as clarabel's lagged-cone fixed point (1e-6
+/// on the normal impulses) is from exact Coulomb friction.
+const DIRECTION_TOLERANCE: f64 = 1e-6;
 
 /// Tries up to `max_attempts` guesses, starting from `scratch.guess`. Writes the last attempt's
 /// impulses to `lambda` (3 per contact) whether accepted or not.

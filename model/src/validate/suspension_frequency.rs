@@ -69,7 +69,7 @@ fn tolerance(omega: f64, dt: f64) -> Tolerance {
         dt,
         0.005 + discrete,
         &format!(
-            "semi-implicit Euler oscillates at (2/h) asin(w h / 2), {:.2} % fast here",
+            "drift-kick-drift (like semi-implicit Euler) oscillates at (2/h) asin(w h / 2), {:.2} % fast here",
             100.0 * discrete
         ),
     )
