@@ -179,10 +179,19 @@ pub fn harvest(
     name: &str,
     dt: f64,
     duration: f64,
-) -> Vec<(usize, Kind, ImpulseProblem, Vec<polyroll_engine::ContactMemory>)> {
+) -> Vec<(
+    usize,
+    Kind,
+    ImpulseProblem,
+    Vec<polyroll_engine::ContactMemory>,
+)> {
     let mut w = preset_world(name, dt, 2.0);
-    let mut out: Vec<(usize, Kind, ImpulseProblem, Vec<polyroll_engine::ContactMemory>)> =
-        Vec::new();
+    let mut out: Vec<(
+        usize,
+        Kind,
+        ImpulseProblem,
+        Vec<polyroll_engine::ContactMemory>,
+    )> = Vec::new();
     for _ in 0..(duration / dt).round() as usize {
         let memory = w.state().contacts.clone();
         w.step(dt).expect("step");

@@ -52,6 +52,8 @@ pub struct StepStats {
     pub clarabel_solves: u32,
     /// Of those, solves that the semismooth Newton iteration finished.
     pub newton_solves: u32,
+    /// Clarabel QP solves (lagged-cone iterations) over the step's solves.
+    pub qp_solves: u32,
     /// Fast-path refusals by condition, in the order of [`crate::contact::Refusal::ALL`].
     pub refusals: [u32; 7],
     /// Clarabel solves whose lagged-cone fixed point stopped before its tolerance.
@@ -80,6 +82,7 @@ pub struct StepStats {
 impl StepStats {
     fn add_solve(&mut self, s: &SolveStats, contacts: &[Contact]) {
         self.solves += 1;
+        self.qp_solves += s.fixed_point_iterations;
         match s.path {
             SolvePath::Clarabel => self.clarabel_solves += 1,
             SolvePath::Newton => self.newton_solves += 1,
@@ -192,10 +195,12 @@ fn elapsed_ns(t: &mut Instant) -> u64 {
     ns
 }
 
-/// The earliest feature that closed inside a sub-step: its gap at the sub-step's start, m.
+/// The earliest feature that closed inside a sub-step: its gap (m) and normal speed (m/s)
+/// at the sub-step's start.
 #[derive(Debug, Clone, Copy)]
 struct Closing {
     gap_start: f64,
+    speed_start: Option<f64>,
 }
 
 impl World {
@@ -803,7 +808,7 @@ impl World {
         let ws = &mut self.workspace;
         let tol = model.stepping.gap_tolerance;
         ws.closing.clear();
-        let mut best: Option<(f64, Closing)> = None;
+        let mut best: Option<(f64, f64, u64)> = None;
         for (i, c) in ws.contacts.iter().enumerate() {
             let Some((_, gap_start)) = contact::detect::feature_point_gap(
                 &model.pairs,
@@ -824,11 +829,19 @@ impl World {
             ws.closing.push(c.feature);
             // The fraction of the sub-step at which the gap closes, on the chord.
             let at = gap_start / (gap_start - gap_end);
-            if best.is_none_or(|(b, _)| at < b) {
-                best = Some((at, Closing { gap_start }));
+            if best.is_none_or(|(b, _, _)| at < b) {
+                best = Some((at, gap_start, c.feature));
             }
         }
-        best.map(|(_, c)| c)
+        best.map(|(_, gap_start, feature)| Closing {
+            gap_start,
+            speed_start: contact::detect::feature_normal_speed(
+                &model.pairs,
+                &model.bodies,
+                &ws.sub_start,
+                feature,
+            ),
+        })
     }
 
     /// Redoes the sub-step from its start up to the instant t* at which the first of the
@@ -845,17 +858,38 @@ impl World {
             self.restart_substep();
             self.midpoint_substep(s)?;
             let (mut t_lo, mut g_lo) = (0.0, closing.gap_start);
-            let (mut t_hi, mut g_hi) = (s, self.closing_gap());
+            let (mut t_hi, mut g_hi) = (s, self.closing_gap().0);
             if g_hi > tol {
                 return Ok(false);
             }
+            // First guess: the root of the quadratic through g(0), g'(0) (the feature's normal
+            // speed at the start) and g(s); then regula falsi.
+            let mut guess = closing.speed_start.and_then(|g1| {
+                let c = (g_hi - g_lo - g1 * s) / (s * s);
+                let t = if c.abs() < 1e-300 {
+                    -g_lo / g1
+                } else {
+                    let disc = g1 * g1 - 4.0 * c * g_lo;
+                    (disc >= 0.0).then(|| {
+                        let q = -0.5 * (g1 - disc.sqrt());
+                        let (r1, r2) = (q / c, g_lo / q);
+                        [r1, r2]
+                            .into_iter()
+                            .filter(|r| *r > 0.0 && *r < s)
+                            .fold(f64::INFINITY, f64::min)
+                    })?
+                };
+                (t.is_finite() && t > 0.0 && t < s).then_some(t)
+            });
             let mut side = 0i32;
             for _ in 0..8 {
-                let t = (t_lo * g_hi - t_hi * g_lo) / (g_hi - g_lo);
+                let t = guess
+                    .take()
+                    .unwrap_or_else(|| (t_lo * g_hi - t_hi * g_lo) / (g_hi - g_lo));
                 let t = t.clamp(t_lo + 1e-4 * (t_hi - t_lo), t_hi - 1e-4 * (t_hi - t_lo));
                 self.restart_substep();
                 self.midpoint_substep(t)?;
-                let g = self.closing_gap();
+                let (g, speed) = self.closing_gap();
                 if g.abs() <= tol {
                     return Ok(true);
                 }
@@ -872,6 +906,15 @@ impl World {
                     }
                     side = -1;
                 }
+                // Newton on t with the feature's normal speed g'(t), kept inside the bracket
+                // (else regula falsi): the excluded feature moves smoothly, so it converges
+                // quadratically from the quadratic's first guess.
+                if let Some(v) = speed.filter(|v| *v < 0.0) {
+                    let next = t - g / v;
+                    if next > t_lo && next < t_hi {
+                        guess = Some(next);
+                    }
+                }
             }
             // Not within tolerance: end on the open side of the bracket, so that the feature
             // is caught by the impact (if within its reach) or by the next sub-step.
@@ -885,20 +928,23 @@ impl World {
         result
     }
 
-    /// The smallest gap of the closing features in the current state, m.
-    fn closing_gap(&self) -> f64 {
-        self.workspace
-            .closing
-            .iter()
-            .filter_map(|&f| {
-                contact::detect::feature_point_gap(
-                    &self.model.pairs,
-                    &self.model.bodies,
-                    &self.state,
-                    f,
-                )
-            })
-            .fold(f64::INFINITY, |a, (_, g)| a.min(g))
+    /// The smallest gap of the closing features in the current state, m, and that feature's
+    /// normal speed, m/s.
+    fn closing_gap(&self) -> (f64, Option<f64>) {
+        let (pairs, bodies) = (&self.model.pairs, &self.model.bodies);
+        let mut best = (f64::INFINITY, None);
+        for &f in &self.workspace.closing {
+            if let Some((_, g)) = contact::detect::feature_point_gap(pairs, bodies, &self.state, f)
+            {
+                if g < best.0 {
+                    best = (
+                        g,
+                        contact::detect::feature_normal_speed(pairs, bodies, &self.state, f),
+                    );
+                }
+            }
+        }
+        best
     }
 
     /// (contact work, applied work, normal impulse) of the step so far.

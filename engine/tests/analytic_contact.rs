@@ -10,6 +10,20 @@ const G: f64 = 9.81;
 const STEPS: [f64; 2] = [1e-3, 1.0 / 60.0];
 const BOX: DVec3 = DVec3::new(0.4, 0.3, 0.2);
 
+/// `steps` steps of `h`, asserting that every contact solve converged (fast path, Newton, or
+/// clarabel's lagged-cone fixed point to its tolerance).
+fn run_converged(w: &mut World, h: f64, steps: usize) {
+    for _ in 0..steps {
+        let not_converged = w.step(h).unwrap().not_converged;
+        assert_eq!(
+            not_converged,
+            0,
+            "h = {h}: a contact solve did not converge at t = {}",
+            w.state().time
+        );
+    }
+}
+
 #[test]
 fn resting_box_does_not_creep_and_carries_its_weight() {
     for h in STEPS {
@@ -17,7 +31,7 @@ fn resting_box_does_not_creep_and_carries_its_weight() {
         let x0 = scene.state.bodies[scene.frame.0].position;
         let mut w = World::new(scene.model.clone(), scene.state).unwrap();
         for step in 0..(10.0 / h).round() as usize {
-            w.step(h).unwrap();
+            run_converged(&mut w, h, 1);
             if step >= 10 {
                 let total: f64 = w.workspace().impulses().chunks(3).map(|c| c[0]).sum();
                 let weight = 1.3 * G * h;
@@ -50,7 +64,7 @@ fn incline_sticks_below_friction_angle() {
         let scene = scenes::box_on_incline(1.0, BOX, slope, mu).unwrap();
         let (s0, _) = along_slope(&scene.state, scene.frame.0, slope);
         let mut w = World::new(scene.model.clone(), scene.state).unwrap();
-        w.run(h, (2.0 / h).round() as usize).unwrap();
+        run_converged(&mut w, h, (2.0 / h).round() as usize);
         let (s1, _) = along_slope(w.state(), scene.frame.0, slope);
         assert!((s1 - s0).abs() < 1e-6, "h = {h}: drifted {:e} m", s1 - s0);
     }
@@ -64,7 +78,7 @@ fn incline_slides_with_coulomb_acceleration() {
         let scene = scenes::box_on_incline(1.0, BOX, slope, mu).unwrap();
         let mut w = World::new(scene.model.clone(), scene.state).unwrap();
         let n = (1.0 / h).round() as usize;
-        w.run(h, n).unwrap();
+        run_converged(&mut w, h, n);
         let (_, v) = along_slope(w.state(), scene.frame.0, slope);
         let a = v / (n as f64 * h);
         let err = (a - a_exact).abs() / a_exact;
@@ -82,7 +96,7 @@ fn sliding_box_stops_after_v0_squared_over_2_mu_g() {
         state.bodies[scene.frame.0].velocity = DVec3::new(v0, 0.0, 0.0);
         let x0 = state.bodies[scene.frame.0].position.x;
         let mut w = World::new(scene.model.clone(), state).unwrap();
-        w.run(h, (1.0 / h).round() as usize).unwrap();
+        run_converged(&mut w, h, (1.0 / h).round() as usize);
         let b = w.state().bodies[scene.frame.0];
         assert!(
             b.velocity.x.abs() < 1e-9,
@@ -108,7 +122,7 @@ fn sliding_box_never_hops() {
         let mut w = World::new(scene.model.clone(), state).unwrap();
         let mut rise = 0.0f64;
         for _ in 0..(1.0 / h).round() as usize {
-            w.step(h).unwrap();
+            run_converged(&mut w, h, 1);
             rise = rise.max(w.state().bodies[scene.frame.0].position.z - z0);
         }
         assert!(rise < 1e-4, "h = {h}: rose {rise:e} m while sliding");
@@ -133,7 +147,7 @@ fn pushed_prism_rotation(h: f64, force_ratio: f64) -> f64 {
     let mut w = World::new(Arc::new(model), scene.state.clone()).unwrap();
     let mut max_angle = 0.0f64;
     for _ in 0..(2.0 / h).round() as usize {
-        w.step(h).unwrap();
+        run_converged(&mut w, h, 1);
         let q = w.state().bodies[frame].orientation;
         max_angle = max_angle.max(q.angle_between(glam::DQuat::IDENTITY));
     }

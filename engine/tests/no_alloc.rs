@@ -72,7 +72,7 @@ fn count(params: ContactParams, steps: &[f64]) -> ([usize; 4], usize, usize) {
         for _ in 0..1500 {
             let s = world.step(h).unwrap();
             paths[s.solve.path as usize] += 1;
-            qp_solves += s.solve.fixed_point_iterations as usize;
+            qp_solves += s.qp_solves as usize;
         }
         COUNTING.store(false, Ordering::SeqCst);
     }

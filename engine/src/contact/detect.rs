@@ -164,3 +164,30 @@ pub(crate) fn feature_point_gap(
         _ => None,
     }
 }
+
+/// Normal velocity (m/s, > 0 separating) of the feature `feature` in `state`: the relative
+/// velocity of its point on body a against body b along the contact normal.
+pub(crate) fn feature_normal_speed(
+    pairs: &[CollisionPair],
+    bodies: &[Body],
+    state: &State,
+    feature: u64,
+) -> Option<f64> {
+    let pair = pairs.get((feature >> 32) as usize)?;
+    let index = (feature & 0xffff_ffff) as usize;
+    let (p, _) = feature_point_gap(pairs, bodies, state, feature)?;
+    let (sa, sb) = (&state.bodies[pair.a], &state.bodies[pair.b]);
+    let normal = match (pair.kind, &bodies[pair.b].shape) {
+        (
+            PairKind::PolyhedronHalfSpace | PairKind::SphereHalfSpace,
+            Some(Shape::HalfSpace { normal, .. }),
+        ) => sb.orientation * *normal,
+        (PairKind::SphereInPolyhedron, Some(Shape::Polyhedron(poly))) => {
+            -(sb.orientation * poly.faces().get(index)?.normal)
+        }
+        _ => return None,
+    };
+    let va = sa.velocity + sa.angular_velocity.cross(p - sa.position);
+    let vb = sb.velocity + sb.angular_velocity.cross(p - sb.position);
+    Some(normal.dot(va - vb))
+}

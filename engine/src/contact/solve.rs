@@ -214,10 +214,6 @@ pub(crate) fn solve(
                     finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
                     return Ok(stats);
                 }
-                if std::env::var("NDUMP").is_ok() {
-                    let mus: Vec<f64> = contacts.iter().map(|c| c.friction).collect();
-                    eprintln!("DUMP {{\"n\": {:?}, \"r\": {:?}, \"mu\": {:?}, \"newton\": {:?}, \"iters\": {}}}", n_mat, r, mus, scratch.newton_lambda, stats.newton_iterations);
-                }
                 lambda.copy_from_slice(&scratch.newton_lambda);
             }
         }
