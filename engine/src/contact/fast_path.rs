@@ -51,6 +51,10 @@ pub(crate) struct FastPathResult {
     pub refusal: Option<Refusal>,
 }
 
+/// Slip speed, relative to the largest free contact velocity |r|, below which a sliding
+/// contact counts as at rest (impending slip): the Newton iteration's velocity tolerance.
+const IMPENDING_SLIP: f64 = 1e-6;
+
 /// Relative tolerance on the slip direction of a sliding contact: the friction impulse may be
 /// this far (rad) from opposing the slip, as far as clarabel's lagged-cone fixed point (1e-6
 /// on the normal impulses) is from exact Coulomb friction.
@@ -70,6 +74,12 @@ pub(crate) fn solve(
     let dim = r.len();
     let v_scale = r.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-12);
     let v_tol = 1e-9 * v_scale;
+    // A sliding contact slipping slower than this is at rest to the solver's tolerance, with
+    // its friction on the cone's edge (impending slip, which Coulomb's law allows): accepted
+    // whatever the direction of that residual slip. This is the degenerate case of the
+    // contacts of one rigid edge or face, whose friction split is fixed only by R and whose
+    // slip is then R-sized.
+    let slip_tol = IMPENDING_SLIP * v_scale;
     let mut attempts = 0;
     let mut refusal = None;
     while attempts < max_attempts {
@@ -126,7 +136,9 @@ pub(crate) fn solve(
                     let along = w1 * d[0] + w2 * d[1];
                     let (p1, p2) = (w1 - along * d[0], w2 - along * d[1]);
                     let speed = (w1 * w1 + w2 * w2).sqrt();
-                    if along >= -v_tol {
+                    if speed <= slip_tol {
+                        // Impending slip: at rest, friction on the cone's edge.
+                    } else if along >= -v_tol {
                         ok = false;
                         refusal.get_or_insert(Refusal::SlideSticks);
                         scratch.guess[i] = Guess::Stick;

@@ -66,6 +66,9 @@ fn gather(n_mat: &[f64], r: &[f64], contacts: &[Contact], s: &mut SolveScratch) 
     }
 }
 
+/// Most active-set guesses of the fast path per call.
+const FAST_PATH_ATTEMPTS: u32 = 20;
+
 /// Most semismooth Newton steps before clarabel takes over.
 const NEWTON_MAX_ITERATIONS: u32 = 25;
 
@@ -137,7 +140,7 @@ pub(crate) fn solve(
             r,
             contacts,
             params.regularization,
-            6,
+            FAST_PATH_ATTEMPTS,
             &mut scratch.fast,
             lambda,
         );
@@ -203,7 +206,7 @@ pub(crate) fn solve(
                     r,
                     contacts,
                     params.regularization,
-                    6,
+                    FAST_PATH_ATTEMPTS,
                     &mut scratch.fast,
                     lambda,
                 );
