@@ -1,5 +1,6 @@
 //! Engine benchmarks: `World::step` on the resting octagon and the rolling robot scene, and the
-//! impulse solve alone with 1, 2, 4 and 8 contacts on the fast path and on clarabel.
+//! impulse solve alone with 1, 2, 4 and 8 contacts on the fast path and on clarabel (fast path
+//! and Newton off).
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use polyroll_benches::{resting_octagon, resting_problem, robot, settled};
@@ -45,6 +46,7 @@ fn solve_benches(c: &mut Criterion) {
         for (label, fast) in [("fast_path", true), ("clarabel", false)] {
             let params = ContactParams {
                 fast_path: fast,
+                newton: fast,
                 ..ContactParams::default()
             };
             let (problem, memory) = resting_problem(n, params.clone());

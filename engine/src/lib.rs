@@ -3,7 +3,9 @@
 //!
 //! The engine knows nothing of robots: bodies (dynamic, point mass, static, kinematic), shapes
 //! (convex polyhedron, sphere, half-space ground), springs and force callbacks, contacts, and a
-//! velocity-level time step. The robot lives in `polyroll-model`.
+//! time step that keeps edge pivots exact and localises impacts ([`scheme`]: drift-kick-drift,
+//! second order; the first-order velocity-level step is kept as [`Scheme::Euler`]). The robot
+//! lives in `polyroll-model`.
 //!
 //! # Symbols and units (SI throughout, world frame Z up, gravity (0, 0, -9.81) m/s^2)
 //! | symbol | meaning | unit |

@@ -187,6 +187,9 @@ pub struct World {
     step_length: f64,
 }
 
+/// Contact counts whose clarabel solvers a world builds up front.
+const PREPARED_CONTACTS: usize = 8;
+
 #[inline]
 fn elapsed_ns(t: &mut Instant) -> u64 {
     let now = Instant::now();
@@ -205,7 +208,7 @@ struct Closing {
 
 impl World {
     /// A world of `model` starting at `state` (which must have one entry per body).
-    pub fn new(model: Arc<Model>, state: State) -> Result<Self, BuildError> {
+    pub fn new(model: Arc<Model>, mut state: State) -> Result<Self, BuildError> {
         if state.bodies.len() != model.bodies.len() {
             return Err(BuildError::BadReference {
                 field: "state.bodies".into(),
@@ -229,6 +232,33 @@ impl World {
         ws.pivot_weight.resize(nb, 0.0);
         ws.step_start = state.clone();
         ws.sub_start = state.clone();
+        // Every buffer grown for as many contacts as the pairs have features, and clarabel's
+        // solvers built for the counts it meets most (it solves reduced problems of the
+        // contacts that push or close): allocated now rather than in a step.
+        let features: usize = model
+            .pairs
+            .iter()
+            .map(
+                |p| match (&model.bodies[p.a].shape, &model.bodies[p.b].shape) {
+                    (Some(crate::shape::Shape::Polyhedron(poly)), _) => poly.vertices().len(),
+                    (_, Some(crate::shape::Shape::Polyhedron(poly))) => poly.faces().len(),
+                    _ => 1,
+                },
+            )
+            .sum();
+        let m = features;
+        ws.solve
+            .reserve(m, features.min(PREPARED_CONTACTS), &model.contact);
+        ws.contacts.reserve(m);
+        ws.rows.reserve(m);
+        ws.n_mat.reserve(9 * m * m);
+        ws.r.reserve(3 * m);
+        ws.u_free.reserve(m);
+        ws.lambda.reserve(3 * m);
+        ws.closing.reserve(m);
+        state.contacts.reserve(m);
+        ws.step_start.contacts.reserve(m);
+        ws.sub_start.contacts.reserve(m);
         Ok(Self {
             model,
             state,

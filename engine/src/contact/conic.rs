@@ -111,7 +111,56 @@ fn constraint_matrix(m: usize) -> CscMatrix<f64> {
     CscMatrix::new(4 * m, dim, colptr, rowval, nz)
 }
 
+/// A solver for m contacts with placeholder data (P = I, q = 0, bounds 1), its data to be
+/// updated in place before each solve: the sparsity patterns never change.
+fn new_solver(m: usize, params: &ContactParams, robust: bool) -> Box<DefaultSolver<f64>> {
+    let dim = 3 * m;
+    let (colptr, rowval) = upper_pattern(dim);
+    // Column j holds rows 0..=j, its diagonal last.
+    let p_vals = (0..dim)
+        .flat_map(|j| (0..=j).map(move |i| if i == j { 1.0 } else { 0.0 }))
+        .collect();
+    let p = CscMatrix::new(dim, dim, colptr, rowval, p_vals);
+    let a = constraint_matrix(m);
+    let mut cones = Vec::with_capacity(m + 1);
+    cones.push(SupportedConeT::NonnegativeConeT(m));
+    cones.extend((0..m).map(|_| SupportedConeT::SecondOrderConeT(3)));
+    let q = vec![0.0; dim];
+    let mut b = vec![0.0; 4 * m];
+    for i in 0..m {
+        b[m + 3 * i] = 1.0;
+    }
+    Box::new(
+        DefaultSolver::new(&p, &q, &a, &b, &cones, settings(params, robust))
+            .expect("contact QP dimensions are consistent by construction"),
+    )
+}
+
 impl ConicSolver {
+    /// Builds the solvers for 1 to `max_contacts` contacts now, so that the step does not
+    /// allocate them when it first meets a contact count.
+    pub(crate) fn prepare(&mut self, max_contacts: usize, params: &ContactParams) {
+        let d = 3 * max_contacts;
+        self.p_vals.reserve(d * (d + 1) / 2);
+        self.q.reserve(d);
+        self.b.reserve(4 * max_contacts);
+        self.x.reserve(max_contacts);
+        self.next_x.reserve(max_contacts);
+        self.hist_f.resize_with(ANDERSON_MEMORY + 1, Vec::new);
+        self.hist_g.resize_with(ANDERSON_MEMORY + 1, Vec::new);
+        for h in self.hist_f.iter_mut().chain(self.hist_g.iter_mut()) {
+            h.reserve(max_contacts);
+        }
+        if self.solvers.len() <= max_contacts {
+            self.solvers.resize_with(max_contacts + 1, || None);
+            self.robust.resize_with(max_contacts + 1, || None);
+        }
+        for m in 1..=max_contacts {
+            self.solvers[m].get_or_insert_with(|| new_solver(m, params, false));
+            self.robust[m].get_or_insert_with(|| new_solver(m, params, true));
+        }
+    }
+
     /// Writes P = (N + R)/D (upper triangle, CSC order), q = r/s_v and returns (D, s_v).
     fn fill_objective(&mut self, n_mat: &[f64], r: &[f64], regularization: f64) -> (f64, f64) {
         let dim = r.len();
@@ -185,35 +234,13 @@ impl ConicSolver {
             } else {
                 &mut self.solvers[m]
             };
-            let solver: &mut DefaultSolver<f64> = match slot {
-                Some(solver) => {
-                    let updated = solver
-                        .update_P(&self.p_vals)
-                        .and_then(|_| solver.update_q(&self.q))
-                        .and_then(|_| solver.update_b(&self.b));
-                    debug_assert!(updated.is_ok(), "in-place update rejected: {updated:?}");
-                    solver
-                }
-                slot @ None => {
-                    let dim = 3 * m;
-                    let (colptr, rowval) = upper_pattern(dim);
-                    let p = CscMatrix::new(dim, dim, colptr, rowval, self.p_vals.clone());
-                    let a = constraint_matrix(m);
-                    let mut cones = Vec::with_capacity(m + 1);
-                    cones.push(SupportedConeT::NonnegativeConeT(m));
-                    cones.extend((0..m).map(|_| SupportedConeT::SecondOrderConeT(3)));
-                    let solver = DefaultSolver::new(
-                        &p,
-                        &self.q,
-                        &a,
-                        &self.b,
-                        &cones,
-                        settings(params, robust),
-                    )
-                    .expect("contact QP dimensions are consistent by construction");
-                    slot.insert(Box::new(solver))
-                }
-            };
+            let solver: &mut DefaultSolver<f64> =
+                slot.get_or_insert_with(|| new_solver(m, params, robust));
+            let updated = solver
+                .update_P(&self.p_vals)
+                .and_then(|_| solver.update_q(&self.q))
+                .and_then(|_| solver.update_b(&self.b));
+            debug_assert!(updated.is_ok(), "in-place update rejected: {updated:?}");
             solver.solve();
             result.fixed_point_iterations += 1;
             result.qp_iterations += solver.solution.iterations;

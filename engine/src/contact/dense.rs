@@ -19,6 +19,25 @@ pub(crate) struct DenseLu {
 }
 
 impl DenseLu {
+    /// Grows every buffer for systems up to d x d (no allocation in later solves).
+    pub fn reserve(&mut self, d: usize) {
+        self.a.reserve(d * d);
+        self.rhs.reserve(d);
+        self.perm.reserve(d);
+        self.perm_inv.reserve(d);
+        if self.mem.is_none() || self.mem_dim < d {
+            let req =
+                lu::factor::lu_in_place_scratch::<usize, f64>(d, d, Par::Seq, Default::default())
+                    .or(lu::solve::solve_in_place_scratch::<usize, f64>(
+                        d,
+                        1,
+                        Par::Seq,
+                    ));
+            self.mem = Some(MemBuffer::new(req));
+            self.mem_dim = d;
+        }
+    }
+
     /// Sizes `a` (zeroed) and `rhs` (cleared) for a d x d system.
     pub fn reset(&mut self, d: usize) {
         self.a.clear();

@@ -41,6 +41,16 @@ pub(crate) struct FastPathScratch {
     lu: DenseLu,
 }
 
+impl FastPathScratch {
+    /// Grows every buffer for up to `m` contacts.
+    pub fn reserve(&mut self, m: usize) {
+        self.guess.reserve(m);
+        self.cols.reserve(3 * m);
+        self.rows.reserve(3 * m);
+        self.lu.reserve(3 * m);
+    }
+}
+
 /// Outcome of a fast-path attempt sequence.
 pub(crate) struct FastPathResult {
     /// True if the last guess satisfied the KKT conditions (`lambda` is the QP's solution).

@@ -33,6 +33,25 @@ pub(crate) struct NewtonScratch {
     lu: DenseLu,
 }
 
+impl NewtonScratch {
+    /// Grows every buffer for up to `m` contacts.
+    pub fn reserve(&mut self, m: usize) {
+        let d = 3 * m;
+        for v in [
+            &mut self.w,
+            &mut self.f,
+            &mut self.trial,
+            &mut self.trial_w,
+            &mut self.trial_f,
+        ] {
+            v.reserve(d);
+        }
+        self.rho.reserve(m);
+        self.g.reserve(d * d);
+        self.lu.reserve(d);
+    }
+}
+
 /// Outcome of the Newton iteration.
 pub(crate) struct NewtonResult {
     /// The residual met the tolerance.

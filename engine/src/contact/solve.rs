@@ -37,6 +37,26 @@ pub(crate) struct SolveScratch {
     sub_lambda: Vec<f64>,
 }
 
+impl SolveScratch {
+    /// Grows every buffer for up to `m` contacts, and builds clarabel's solvers for up to
+    /// `prepared` of them (no allocation in later solves of that size).
+    pub(crate) fn reserve(&mut self, m: usize, prepared: usize, params: &ContactParams) {
+        self.fast.reserve(m);
+        self.newton.reserve(m);
+        self.newton_lambda.reserve(3 * m);
+        self.conic.prepare(prepared, params);
+        self.lambda_n_guess.reserve(m);
+        self.warm.reserve(m);
+        self.included.reserve(m);
+        self.index.reserve(m);
+        self.sub_n.reserve(9 * m * m);
+        self.sub_r.reserve(3 * m);
+        self.sub_friction.reserve(m);
+        self.sub_guess.reserve(m);
+        self.sub_lambda.reserve(3 * m);
+    }
+}
+
 /// Copies the included contacts' rows of (N, r, mu, guess) into the reduced problem.
 fn gather(n_mat: &[f64], r: &[f64], contacts: &[Contact], s: &mut SolveScratch) {
     let dim = r.len();
@@ -66,7 +86,11 @@ fn gather(n_mat: &[f64], r: &[f64], contacts: &[Contact], s: &mut SolveScratch) 
     }
 }
 
-/// Most active-set guesses of the fast path per call.
+/// Most active-set guesses of the fast path from the warm start: a right guess, or one
+/// correction, is the common case; beyond that the Newton iteration is cheaper.
+const FIRST_GUESS_ATTEMPTS: u32 = 4;
+
+/// Most active-set guesses of the fast path from Newton's modes.
 const FAST_PATH_ATTEMPTS: u32 = 20;
 
 /// Most semismooth Newton steps before clarabel takes over.
@@ -140,7 +164,7 @@ pub(crate) fn solve(
             r,
             contacts,
             params.regularization,
-            FAST_PATH_ATTEMPTS,
+            FIRST_GUESS_ATTEMPTS,
             &mut scratch.fast,
             lambda,
         );
@@ -229,10 +253,16 @@ pub(crate) fn solve(
     scratch.lambda_n_guess.clear();
     scratch.included.clear();
     for i in 0..m {
-        let g = match scratch.warm[i] {
-            Some(l) => l[0],
-            None if fast_tried => lambda[3 * i],
-            None => 0.0,
+        // Newton's iterate, when it ran, is the nearest to the fixed point: the lagged bound
+        // then starts almost right.
+        let g = if scratch.newton_lambda.len() == 3 * m {
+            scratch.newton_lambda[3 * i]
+        } else {
+            match scratch.warm[i] {
+                Some(l) => l[0],
+                None if fast_tried => lambda[3 * i],
+                None => 0.0,
+            }
         };
         scratch.lambda_n_guess.push(g.max(0.0));
         scratch
