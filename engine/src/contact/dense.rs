@@ -25,6 +25,11 @@ impl DenseLu {
         self.rhs.reserve(d);
         self.perm.reserve(d);
         self.perm_inv.reserve(d);
+        self.grow_scratch(d);
+    }
+
+    /// faer's LU scratch for systems up to d x d.
+    fn grow_scratch(&mut self, d: usize) {
         if self.mem.is_none() || self.mem_dim < d {
             let req =
                 lu::factor::lu_in_place_scratch::<usize, f64>(d, d, Par::Seq, Default::default())
@@ -53,17 +58,7 @@ impl DenseLu {
         }
         debug_assert_eq!(self.a.len(), d * d);
         debug_assert_eq!(self.rhs.len(), d);
-        if self.mem.is_none() || self.mem_dim < d {
-            let req =
-                lu::factor::lu_in_place_scratch::<usize, f64>(d, d, Par::Seq, Default::default())
-                    .or(lu::solve::solve_in_place_scratch::<usize, f64>(
-                        d,
-                        1,
-                        Par::Seq,
-                    ));
-            self.mem = Some(MemBuffer::new(req));
-            self.mem_dim = d;
-        }
+        self.grow_scratch(d);
         self.perm.clear();
         self.perm.resize(d, 0);
         self.perm_inv.clear();
