@@ -1,14 +1,15 @@
 //! The 3D replay (src/replay.rs) in a real browser: headless Chromium loads the generated file
 //! from disk; the page's readout and slider follow the time in the URL hash (clamped to the
 //! trajectory); screenshots at the start and near the end are not blank and differ where the
-//! frame is drawn. Without Chromium the test says so on stderr and passes (install Debian's
-//! chromium package; `.ci/run` does).
+//! frame is drawn. That test needs Chromium (Debian's chromium package) and is `#[ignore]`d in
+//! the plain test run; `.ci/run` installs Chromium and runs it, and fails without it:
+//!
+//!     cargo test --release --test replay_browser -- --ignored
 
 #[path = "../src/replay.rs"]
 mod replay;
 
 use replay::{ReplaySample, ReplayScene, replay_html};
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -246,8 +247,9 @@ fn distinct_colours(img: &Image) -> usize {
     c.len()
 }
 
+/// The page is self-contained and small (no browser needed).
 #[test]
-fn replay_plays_in_headless_chromium() {
+fn replay_page_is_self_contained() {
     let scene = rolling_cube();
     let html = replay_html(&scene);
     // Self-contained: no network references, no external scripts or styles.
@@ -262,15 +264,16 @@ fn replay_plays_in_headless_chromium() {
         scene.samples.len()
     );
 
-    let Some(chromium) = find_chromium() else {
-        // Straight to stderr, past the test harness's capture, so the skip is never silent.
-        let _ = writeln!(
-            std::io::stderr(),
-            "chromium not installed: skipping the replay browser test; install Debian's \
-             chromium package (apt-get install chromium)"
-        );
-        return;
-    };
+}
+
+#[test]
+#[ignore = "needs Chromium (apt-get install chromium): cargo test --release --test replay_browser -- --ignored"]
+fn replay_plays_in_headless_chromium() {
+    let scene = rolling_cube();
+    let html = replay_html(&scene);
+    let chromium = find_chromium().expect(
+        "chromium not installed: install Debian's chromium package (apt-get install chromium)",
+    );
     let work = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("replay_browser");
     std::fs::create_dir_all(&work).expect("work dir");
     let page = work.join("replay.html");
