@@ -263,7 +263,6 @@ fn replay_page_is_self_contained() {
         html.len(),
         scene.samples.len()
     );
-
 }
 
 #[test]
