@@ -26,9 +26,11 @@
 //!
 //! Impacts are localised (Studer, Leine & Glocker 2008): when a feature that was open at the
 //! start of a step closes within it, the step is redone up to the instant t* at which its gap
-//! closes (a secant iteration on the gap), the impact is solved there as a velocity jump with
-//! the plastic (or Newton) law, and the step continues from t*. The impact thereby happens at
-//! the configuration where the features meet, as in the rimless wheel's closed form.
+//! closes (Newton on the gap from a quadratic guess, inside a regula-falsi bracket, with the
+//! closing features left out of the redone sub-steps), the impact is solved there as a
+//! velocity jump with the plastic (or Newton) law, and the step continues from t*. The impact
+//! thereby happens at the configuration where the features meet, as in the rimless wheel's
+//! closed form.
 //!
 //! [`Scheme::Euler`] is the first-order velocity-level scheme (Moreau-Jean, theta = 1):
 //! forces at the start, the impulse at the start configuration, x+ = x + h v+, the rotation by
@@ -78,7 +80,7 @@ pub struct Stepping {
     /// Most impacts localised in one step; later ones in the same step are caught by the
     /// speculative contact instead; >= 1.
     pub max_impacts_per_step: u32,
-    /// A feature is touching when its gap is below this, in m; > 0. The secant iteration
+    /// A feature is touching when its gap is below this, in m; > 0. The localisation
     /// stops once the gap at t* is within it.
     pub gap_tolerance: f64,
     /// Features closing slower than this (m/s) are not localised: the speculative contact

@@ -343,7 +343,7 @@ impl World {
     ///    - solve    (N + R, r, mu, warm start) => lambda (fast path, else clarabel)
     ///    - kick     (v*, lambda) => v+ = v* + M^-1 J^T lambda
     /// 2. impacts     (midpoint) if a feature closed inside the sub-step: redo it up to the
-    ///    instant t* its gap closes (secant), solve the impact there (velocity jump), and
+    ///    instant t* its gap closes (Newton in a bracket), solve the impact there, and
     ///    sub-step the rest of the step from t* (back to 1)
     /// 3. statistics  (solves, residuals, contacts, penetration, works, stage times)
     pub fn step(&mut self, h: f64) -> Result<&StepStats, StepError> {
