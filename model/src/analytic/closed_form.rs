@@ -1,4 +1,4 @@
-//! Closed forms of `reference/physics.md` for the frame at rest on a face, to validate the
+//! Closed forms of `docs/physics.md` for the frame at rest on a face, to validate the
 //! corrected model against and to screen designs without sampling.
 //!
 //! Symbols as in [`super::corrected`]: e = (e_x, -r_i) the front edge, d the springs' rest

@@ -1,4 +1,4 @@
-//! The report's quasi-static analysis with the physics corrected (`reference/physics.md`).
+//! The report's quasi-static analysis with the physics corrected (`docs/physics.md`).
 //!
 //! The frame rests on a face and does not move; the moving mass runs the ellipse of Eq. 2 about
 //! its mean position. Over one period this evaluates, on a uniform grid

@@ -4,7 +4,7 @@
 //! Two versions:
 //! - [`faithful`]: the MATLAB listings ported operation by operation, quirks included; it
 //!   reproduces GNU Octave 7.3 running them to the last bit (`tests/regress_octave_fixtures.rs`).
-//! - [`corrected`]: the same analysis with the physics of `reference/physics.md`, in SI, for any
+//! - [`corrected`]: the same analysis with the physics of `docs/physics.md`, in SI, for any
 //!   frame given by its [`TipGeometry`]; [`closed_form`] has the closed forms it is tested
 //!   against (`tests/analytic_model.rs`).
 //!

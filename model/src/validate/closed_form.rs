@@ -1,4 +1,4 @@
-//! The closed forms of `reference/physics.md` that the validation compares the engine with. Each
+//! The closed forms of `docs/physics.md` that the validation compares the engine with. Each
 //! is evaluated once per case, for the "analytic" column; the "simulated" column always comes
 //! from rollouts in the engine. The tip limits (static limit, A_f, mu*, the energy barrier) are
 //! those of [`crate::analytic::closed_form`], which the analytical model is tested against; this

@@ -1,4 +1,4 @@
-//! Validation: the engine against the closed forms of `reference/physics.md`, side by side
+//! Validation: the engine against the closed forms of `docs/physics.md`, side by side
 //! (`polyroll validate`).
 //!
 //! Every case builds an ordinary robot [`Config`] (rerunnable with `polyroll simulate`), runs
