@@ -163,6 +163,11 @@ pub struct Workspace {
 }
 
 impl Workspace {
+    fn clear_pivots(&mut self) {
+        self.pivot_sum.iter_mut().for_each(|p| *p = DVec3::ZERO);
+        self.pivot_weight.iter_mut().for_each(|w| *w = 0.0);
+    }
+
     /// The contacts of the last solve.
     pub fn contacts(&self) -> &[Contact] {
         &self.contacts
@@ -794,8 +799,7 @@ impl World {
     fn pivots_from_memory(&mut self) {
         let model = &*self.model;
         let ws = &mut self.workspace;
-        ws.pivot_sum.iter_mut().for_each(|p| *p = DVec3::ZERO);
-        ws.pivot_weight.iter_mut().for_each(|w| *w = 0.0);
+        ws.clear_pivots();
         for mem in &self.state.contacts {
             let Some(pair) = model.pairs.get((mem.feature >> 32) as usize) else {
                 continue;
@@ -819,8 +823,7 @@ impl World {
     fn pivots_from_solve(&mut self) {
         let model = &*self.model;
         let ws = &mut self.workspace;
-        ws.pivot_sum.iter_mut().for_each(|p| *p = DVec3::ZERO);
-        ws.pivot_weight.iter_mut().for_each(|w| *w = 0.0);
+        ws.clear_pivots();
         for (i, c) in ws.contacts.iter().enumerate() {
             let l = [ws.lambda[3 * i], ws.lambda[3 * i + 1], ws.lambda[3 * i + 2]];
             if sticks_on_static(model, c.body_a, c.body_b, c.friction, l) {
@@ -840,6 +843,12 @@ impl World {
         ws.closing.clear();
         let mut best: Option<(f64, f64, u64)> = None;
         for (i, c) in ws.contacts.iter().enumerate() {
+            // The cheap tests first: most contacts are resting or separating.
+            let u_free = ws.u_free[i];
+            let gap_end = c.gap + 0.5 * s * u_free;
+            if u_free >= -model.stepping.impact_speed || gap_end > tol {
+                continue;
+            }
             let Some((_, gap_start)) = contact::detect::feature_point_gap(
                 &model.pairs,
                 &model.bodies,
@@ -848,12 +857,7 @@ impl World {
             ) else {
                 continue;
             };
-            let u_free = ws.u_free[i];
-            if gap_start <= tol || u_free >= -model.stepping.impact_speed {
-                continue;
-            }
-            let gap_end = c.gap + 0.5 * s * u_free;
-            if gap_end > tol {
+            if gap_start <= tol {
                 continue;
             }
             ws.closing.push(c.feature);

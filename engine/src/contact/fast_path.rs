@@ -215,14 +215,7 @@ fn solve_guess(
     }
     // A[e, u] = (N + R)[row_e, col_u], a sliding unknown lambda_n carrying mu d along t1, t2.
     s.lu.reset(d);
-    let entry = |k: usize, j: usize| {
-        n_mat[j * dim + k]
-            + if j == k {
-                regularization * n_mat[k * dim + k]
-            } else {
-                0.0
-            }
-    };
+    let entry = |k: usize, j: usize| super::regularised(n_mat, dim, regularization, k, j);
     for (u, &(col, kind)) in s.cols.iter().enumerate() {
         for (e, &row) in s.rows.iter().enumerate() {
             s.lu.a[u * d + e] = match kind {

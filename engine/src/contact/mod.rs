@@ -20,6 +20,18 @@ pub(crate) mod solve;
 use crate::error::{BuildError, check};
 use glam::DVec3;
 
+/// Entry (k, j) of the regularised Delassus operator W = N + R, R = eps diag N, with N dense
+/// column-major of size dim x dim.
+#[inline]
+pub(crate) fn regularised(n_mat: &[f64], dim: usize, eps: f64, k: usize, j: usize) -> f64 {
+    n_mat[j * dim + k]
+        + if j == k {
+            eps * n_mat[k * dim + k]
+        } else {
+            0.0
+        }
+}
+
 /// Which pair of shapes a collision pair is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PairKind {

@@ -156,14 +156,7 @@ pub(crate) fn solve(
 ) -> NewtonResult {
     let dim = r.len();
     let m = contacts.len();
-    let entry = |k: usize, j: usize| {
-        n_mat[j * dim + k]
-            + if j == k {
-                eps * n_mat[k * dim + k]
-            } else {
-                0.0
-            }
-    };
+    let entry = |k: usize, j: usize| super::regularised(n_mat, dim, eps, k, j);
     s.rho.clear();
     s.rho
         .extend((0..m).map(|i| 1.0 / entry(3 * i, 3 * i).max(1e-300)));
