@@ -11,7 +11,7 @@ use std::path::PathBuf;
 
 use polyroll_model::analytic::faithful::{GENE_NAMES, SolidKind};
 use polyroll_model::analytic::{
-    SingleValueInputs, find_vars, rolling_check_general, series_csv, single_value,
+    SingleValueInputs, find_vars, general_fitness, rolling_check_general, series_csv, single_value,
 };
 use serde_json::Value;
 
@@ -320,6 +320,15 @@ fn rolling_check_general_reproduces_all_24_gene_rows() {
             tally.check(&format!("row {} {name}", row_index + 1), value, want, want);
         }
         assert_eq!(r.vars, v);
+        // The objective's one-pass fitness is the same double as the listing's.
+        let fast = general_fitness(genome).unwrap();
+        assert_eq!(fast.to_bits(), r.fitness.to_bits(), "row {row_index}");
+        tally.check(
+            &format!("row {} general_fitness", row_index + 1),
+            fast,
+            col("fitness"),
+            col("fitness"),
+        );
         assert_eq!(r.series.t.len(), 629);
         // Quirk 18: every row has work < 0.
         assert!(r.work < 0.0 && r.fitness < 0.0);

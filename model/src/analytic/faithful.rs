@@ -53,7 +53,7 @@ use std::f64::consts::PI;
 
 use super::idealness::{self, IdealnessParams};
 use super::octave::{
-    colon_range, cross_listing, find_min_ties, if_all, max_skip_nan, min_skip_nan, pow,
+    SkipNan, colon_elements, cross_listing, cross3, find_min_ties, if_all, min_skip_nan, pow,
 };
 use crate::error::{ModelError, check_positive};
 
@@ -423,7 +423,8 @@ struct ListingDrive {
     mm: f64,
 }
 
-/// From `pn = [...]` to `F_up = ff(:,2)+fm(:,2)`, identical in both listings:
+/// One time sample of the block from `pn = [...]` to `F_up = ff(:,2)+fm(:,2)`, identical in
+/// both listings:
 ///
 /// ```text
 /// pn = [r1*cos(w t)*cos(phi) - r2*sin(w t)*sin(phi), r1*cos(w t)*sin(phi) + r2*sin(w t)*cos(phi), 0]
@@ -431,52 +432,117 @@ struct ListingDrive {
 /// mef = -cross(-ef,ff) - cross(p-ef,fm);  meb = cross(-eb,ff) + cross(p-eb,fm)   (z components)
 /// F_side = |ff_x + fm_x|;  F_up = ff_y + fm_y
 /// ```
-fn listing_forces(t: &[f64], geometry: &ListingGeometry, d: &ListingDrive) -> ListingForces {
-    let g = G_LISTING;
-    let (cphi, sphi) = (d.phi.cos(), d.phi.sin());
-    let minus_w2 = -pow(d.omega, 2.0);
-    let pn: Vec<[f64; 3]> = t
-        .iter()
-        .map(|&ti| {
-            let (c, s) = ((d.omega * ti).cos(), (d.omega * ti).sin());
-            [
-                d.r1 * c * cphi - d.r2 * s * sphi,
-                d.r1 * c * sphi + d.r2 * s * cphi,
-                0.0,
-            ]
-        })
-        .collect();
-    let p: Vec<[f64; 3]> = pn.iter().map(|q| add(d.po, *q)).collect();
-    let a: Vec<[f64; 3]> = pn.iter().map(|q| q.map(|qi| minus_w2 * qi)).collect();
-    let ff_row = g.map(|gi| -gi * d.mf);
-    let ff = vec![ff_row; t.len()];
-    let fm: Vec<[f64; 3]> = a.iter().map(|ai| add(g, *ai).map(|s| -s * d.mm)).collect();
-    let minus_ef = geometry.ef.map(|e| -e);
-    let minus_eb = geometry.eb.map(|e| -e);
-    let rows = |v: [f64; 3]| vec![v; t.len()];
-    let p_ef: Vec<[f64; 3]> = p.iter().map(|pi| sub(*pi, geometry.ef)).collect();
-    let p_eb: Vec<[f64; 3]> = p.iter().map(|pi| sub(*pi, geometry.eb)).collect();
-    let c1f = cross_listing(&rows(minus_ef), &ff);
-    let c2f = cross_listing(&p_ef, &fm);
-    let c1b = cross_listing(&rows(minus_eb), &ff);
-    let c2b = cross_listing(&p_eb, &fm);
-    let mef = c1f.iter().zip(&c2f).map(|(x, y)| -x[2] - y[2]).collect();
-    let meb = c1b.iter().zip(&c2b).map(|(x, y)| x[2] + y[2]).collect();
-    let f_side = ff
-        .iter()
-        .zip(&fm)
-        .map(|(f, m)| (f[0] + m[0]).abs())
-        .collect();
-    let f_up = ff.iter().zip(&fm).map(|(f, m)| f[1] + m[1]).collect();
-    ListingForces {
-        p,
-        ff,
-        fm,
-        mef,
-        meb,
-        f_side,
-        f_up,
+///
+/// Each sample is computed with the listing's operations in its order, so a row of
+/// [`listing_forces`]'s arrays and [`general_fitness`]'s single pass give the same doubles.
+/// `cross` is row-wise here; [`listing_forces`] applies quirk 13 for exactly 3 samples.
+struct ListingKernel {
+    drive: ListingDrive,
+    cphi: f64,
+    sphi: f64,
+    minus_w2: f64,
+    ff: [f64; 3],
+    ef: [f64; 3],
+    eb: [f64; 3],
+    /// `cross(-ef, ff)` and `cross(-eb, ff)`: the same in every row.
+    c1f: [f64; 3],
+    c1b: [f64; 3],
+}
+
+/// One row of the block: `p`, `fm`, the two moments, `F_side`, `F_up`.
+struct ListingSample {
+    p: [f64; 3],
+    fm: [f64; 3],
+    mef: f64,
+    meb: f64,
+    f_side: f64,
+    f_up: f64,
+}
+
+impl ListingKernel {
+    fn new(geometry: &ListingGeometry, drive: ListingDrive) -> Self {
+        let ff = G_LISTING.map(|gi| -gi * drive.mf);
+        let minus_ef = geometry.ef.map(|e| -e);
+        let minus_eb = geometry.eb.map(|e| -e);
+        Self {
+            cphi: drive.phi.cos(),
+            sphi: drive.phi.sin(),
+            minus_w2: -pow(drive.omega, 2.0),
+            ff,
+            ef: geometry.ef,
+            eb: geometry.eb,
+            c1f: cross3(minus_ef, ff),
+            c1b: cross3(minus_eb, ff),
+            drive,
+        }
     }
+
+    #[inline]
+    fn sample(&self, ti: f64) -> ListingSample {
+        let w = self.drive.omega;
+        self.sample_at((w * ti).cos(), (w * ti).sin())
+    }
+
+    /// The row at `c = cos(omega t)`, `s = sin(omega t)`.
+    #[inline]
+    fn sample_at(&self, c: f64, s: f64) -> ListingSample {
+        let d = &self.drive;
+        let pn = [
+            d.r1 * c * self.cphi - d.r2 * s * self.sphi,
+            d.r1 * c * self.sphi + d.r2 * s * self.cphi,
+            0.0,
+        ];
+        let p = add(d.po, pn);
+        let a = pn.map(|qi| self.minus_w2 * qi);
+        let fm = add(G_LISTING, a).map(|s| -s * d.mm);
+        let c2f = cross3(sub(p, self.ef), fm);
+        let c2b = cross3(sub(p, self.eb), fm);
+        ListingSample {
+            p,
+            fm,
+            mef: -self.c1f[2] - c2f[2],
+            meb: self.c1b[2] + c2b[2],
+            f_side: (self.ff[0] + fm[0]).abs(),
+            f_up: self.ff[1] + fm[1],
+        }
+    }
+}
+
+/// The block over the whole time grid, as the listings' column arrays.
+fn listing_forces(t: &[f64], geometry: &ListingGeometry, d: ListingDrive) -> ListingForces {
+    let kernel = ListingKernel::new(geometry, d);
+    let n = t.len();
+    let mut f = ListingForces {
+        p: Vec::with_capacity(n),
+        ff: vec![kernel.ff; n],
+        fm: Vec::with_capacity(n),
+        mef: Vec::with_capacity(n),
+        meb: Vec::with_capacity(n),
+        f_side: Vec::with_capacity(n),
+        f_up: Vec::with_capacity(n),
+    };
+    for &ti in t {
+        let s = kernel.sample(ti);
+        f.p.push(s.p);
+        f.fm.push(s.fm);
+        f.mef.push(s.mef);
+        f.meb.push(s.meb);
+        f.f_side.push(s.f_side);
+        f.f_up.push(s.f_up);
+    }
+    if n == 3 {
+        // Quirk 13: with exactly 3 rows `cross` runs down the columns.
+        let rows = |v: [f64; 3]| vec![v; n];
+        let p_ef: Vec<[f64; 3]> = f.p.iter().map(|pi| sub(*pi, geometry.ef)).collect();
+        let p_eb: Vec<[f64; 3]> = f.p.iter().map(|pi| sub(*pi, geometry.eb)).collect();
+        let c1f = cross_listing(&rows(geometry.ef.map(|e| -e)), &f.ff);
+        let c2f = cross_listing(&p_ef, &f.fm);
+        let c1b = cross_listing(&rows(geometry.eb.map(|e| -e)), &f.ff);
+        let c2b = cross_listing(&p_eb, &f.fm);
+        f.mef = c1f.iter().zip(&c2f).map(|(x, y)| -x[2] - y[2]).collect();
+        f.meb = c1b.iter().zip(&c2b).map(|(x, y)| x[2] + y[2]).collect();
+    }
+    f
 }
 
 fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -489,10 +555,22 @@ fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 
 /// Eq. 10a exactly as written, element-wise:
 /// `F_up.*(F_up<F_up_max) + (F_up>F_up_max).*F_up_max.*exp((F_up_max-F_up)/10)`.
+///
+/// `exp` is the costliest call of the fitness and its value matters only where `above` is 1 or
+/// where it is not finite (`0 * Inf` is NaN, quirk 2). Elsewhere `0 * F_up_max * e` is the same
+/// signed zero for every finite `e > 0`, so `e = 1` stands in: the same double, without the call.
+#[inline]
 fn eq10a_as_written(f_up: f64, f_up_max: f64) -> f64 {
     let below = f64::from(u8::from(f_up < f_up_max));
     let above = f64::from(u8::from(f_up > f_up_max));
-    f_up * below + above * f_up_max * ((f_up_max - f_up) / 10.0).exp()
+    let x = (f_up_max - f_up) / 10.0;
+    // exp(x) is finite for x <= 700 (overflow starts at 709.78); NaN fails the test.
+    let e = if above == 0.0 && x <= 700.0 {
+        1.0
+    } else {
+        x.exp()
+    };
+    f_up * below + above * f_up_max * e
 }
 
 /// The results block shared by both listings: `maxf`, `maxb`, `ampf`, Eq. 9, Eq. 10b, `work`.
@@ -508,10 +586,17 @@ struct ListingChecks {
 }
 
 fn listing_checks(mef: &[f64], meb: &[f64], mu_needed: &[f64], mu: f64) -> ListingChecks {
-    let max_mu_needed = max_skip_nan(mu_needed);
-    let maxf = max_skip_nan(mef);
-    let minf = min_skip_nan(mef);
-    let maxb = max_skip_nan(meb);
+    let (mut f, mut b, mut m) = (SkipNan::new(), SkipNan::new(), SkipNan::new());
+    mef.iter().for_each(|&v| f.push(v));
+    meb.iter().for_each(|&v| b.push(v));
+    mu_needed.iter().for_each(|&v| m.push(v));
+    checks_from_extremes(f, b, m.max, mu)
+}
+
+/// The results block from the columns' extremes: `mef`'s max and min, `meb`'s max, and
+/// `max(mu_needed)`.
+fn checks_from_extremes(mef: SkipNan, meb: SkipNan, max_mu_needed: f64, mu: f64) -> ListingChecks {
+    let (maxf, minf, maxb) = (mef.max, mef.min, meb.max);
     let ampf = (maxf - minf) / 2.0;
     let tip_check = (maxf - (maxb + maxb.abs()) / 2.0) / ampf;
     let friction_check = mu - max_mu_needed;
@@ -529,8 +614,8 @@ fn listing_checks(mef: &[f64], meb: &[f64], mu_needed: &[f64], mu: f64) -> Listi
     }
 }
 
-/// The listings' time grid `(0:1/(tsnum*omega):2*pi/omega)'`, validated.
-fn listing_time_grid(tsnum: f64, omega: f64) -> Result<Vec<f64>, ModelError> {
+/// The listings' time grid `(0:1/(tsnum*omega):2*pi/omega)'` as (increment, limit), validated.
+fn listing_time_steps(tsnum: f64, omega: f64) -> Result<(f64, f64), ModelError> {
     check_positive("omega", omega, "rad/s")?;
     check_positive("tsnum", tsnum, "steps/rad")?;
     let samples = (2.0 * PI * tsnum).floor() + 1.0;
@@ -541,7 +626,13 @@ fn listing_time_grid(tsnum: f64, omega: f64) -> Result<Vec<f64>, ModelError> {
             format!("(0, {}] steps/rad", (MAX_SAMPLES - 1) as f64 / (2.0 * PI)),
         ));
     }
-    Ok(colon_range(1.0 / (tsnum * omega), 2.0 * PI / omega))
+    Ok((1.0 / (tsnum * omega), 2.0 * PI / omega))
+}
+
+/// The listings' time grid as a column.
+fn listing_time_grid(tsnum: f64, omega: f64) -> Result<Vec<f64>, ModelError> {
+    let (inc, limit) = listing_time_steps(tsnum, omega)?;
+    Ok(colon_elements(inc, limit).collect())
 }
 
 /// Runs the single-value listing ("Matlab Code for Single Value test").
@@ -591,7 +682,7 @@ pub fn single_value_with_geometry(
         mf,
         mm,
     };
-    let forces = listing_forces(&t, geometry, &drive);
+    let forces = listing_forces(&t, geometry, drive);
     // F_up_max = -(mm+mf)*g(1,2)*01;  F_up2 = <Eq. 10a>;  mu_needed = F_side./-F_up
     let f_up_max = -(mm + mf) * g[1] * 1.0;
     let f_up_clipped: Vec<f64> = forces
@@ -894,16 +985,8 @@ pub fn rolling_check_general(genes: &[f64; 12]) -> Result<GeneralReport, ModelEr
     let vars = find_vars(genes);
     let geometry = ListingGeometry::prism(vars.n);
     let t = listing_time_grid(GENERAL_TSNUM, vars.omega)?;
-    let drive = ListingDrive {
-        po: vars.po,
-        r1: vars.r[0],
-        r2: vars.r[1],
-        phi: vars.phi,
-        omega: vars.omega,
-        mf: vars.mf,
-        mm: vars.mm,
-    };
-    let forces = listing_forces(&t, &geometry, &drive);
+    let drive = general_drive(&vars);
+    let forces = listing_forces(&t, &geometry, drive);
     let f_up_max = -(vars.mm + vars.mf) * vars.g[1] * 0.01;
     let f_up_clipped: Vec<f64> = forces
         .f_up
@@ -946,9 +1029,119 @@ pub fn rolling_check_general(genes: &[f64; 12]) -> Result<GeneralReport, ModelEr
     })
 }
 
+/// [`rolling_check_general`]'s `fitness` alone, in one pass over the time grid without
+/// allocating: the same kernel, clip and extremes in the same order, so the same double
+/// (`tests/regress_octave_fixtures.rs` and the tests below compare the bits). This is the
+/// analytic objective's hot path: about 3x fewer cycles than building the report's series.
+pub fn general_fitness(genes: &[f64; 12]) -> Result<f64, ModelError> {
+    for (name, gene) in GENE_NAMES.iter().zip(genes) {
+        if !gene.is_finite() {
+            return Err(ModelError::range(
+                *name,
+                gene,
+                "finite (the GA uses [0, 1])",
+            ));
+        }
+    }
+    let vars = find_vars(genes);
+    let geometry = ListingGeometry::prism(vars.n);
+    let (inc, limit) = listing_time_steps(GENERAL_TSNUM, vars.omega)?;
+    let t = colon_elements(inc, limit);
+    if t.len() == 3 {
+        // Quirk 13 needs the arrays (not reachable with tsnum = 100; kept for exactness).
+        return rolling_check_general(genes).map(|r| r.fitness);
+    }
+    let kernel = ListingKernel::new(&geometry, general_drive(&vars));
+    let f_up_max = -(vars.mm + vars.mf) * vars.g[1] * 0.01;
+    let (mut mef, mut meb, mut mu_needed) = (SkipNan::new(), SkipNan::new(), SkipNan::new());
+    PHASES.with_borrow_mut(|phases| {
+        for &(c, s) in phases.of(vars.omega, t) {
+            let s = kernel.sample_at(c, s);
+            mef.push(s.mef);
+            meb.push_max(s.meb);
+            mu_needed.push_max(s.f_side / -eq10a_as_written(s.f_up, f_up_max));
+        }
+    });
+    let checks = checks_from_extremes(mef, meb, mu_needed.max, vars.mu);
+    Ok(checks.work + vars.idealness / idealness::IDEALNESS_SCALE)
+}
+
+/// `(cos(omega t_i), sin(omega t_i))` over the time grid of the last `omega` seen on this
+/// thread. The grid and the phases depend on `omega` alone, so an optimizer that varies the other
+/// genes (grid4 enumerates `omega` as its slowest digit) skips the trigonometry, about a fifth of
+/// the cost; any other caller pays one comparison. The values are the kernel's own `cos`/`sin`
+/// of the same products, so the table changes no bit.
+struct Phases {
+    omega_bits: u64,
+    phases: Vec<(f64, f64)>,
+}
+
+impl Phases {
+    fn of(&mut self, omega: f64, t: impl Iterator<Item = f64>) -> &[(f64, f64)] {
+        if self.omega_bits != omega.to_bits() || self.phases.is_empty() {
+            self.phases.clear();
+            self.phases
+                .extend(t.map(|ti| ((omega * ti).cos(), (omega * ti).sin())));
+            self.omega_bits = omega.to_bits();
+        }
+        &self.phases
+    }
+}
+
+thread_local! {
+    static PHASES: std::cell::RefCell<Phases> = const {
+        std::cell::RefCell::new(Phases { omega_bits: 0, phases: Vec::new() })
+    };
+}
+
+/// `rolling_check_general`'s drive: `find_vars`' absolute `po` and `r`.
+fn general_drive(vars: &FindVars) -> ListingDrive {
+    ListingDrive {
+        po: vars.po,
+        r1: vars.r[0],
+        r2: vars.r[1],
+        phi: vars.phi,
+        omega: vars.omega,
+        mf: vars.mf,
+        mm: vars.mm,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `general_fitness` is `rolling_check_general(..).fitness` to the bit, over genomes inside
+    /// the box, outside it (the listing accepts any reals) and at its corners.
+    #[test]
+    fn general_fitness_is_the_listing_fitness_bit_for_bit() {
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut genomes = vec![[0.0; 12], [1.0; 12], [0.5; 12]];
+        for k in 0..3000 {
+            let spread = if k % 3 == 0 { 3.0 } else { 1.0 };
+            genomes.push([0; 12].map(|_| spread * (next() - 0.5) + 0.5));
+        }
+        let mut nan = 0;
+        for g in &genomes {
+            match (rolling_check_general(g), general_fitness(g)) {
+                (Ok(r), Ok(f)) => {
+                    nan += usize::from(f.is_nan());
+                    assert_eq!(f.to_bits(), r.fitness.to_bits(), "genes {g:?}");
+                }
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                (a, b) => panic!("genes {g:?}: {a:?} vs {b:?}"),
+            }
+        }
+        // The spread genomes reach omega <= 0 (errors) and clipped/degenerate cases.
+        assert!(nan < genomes.len());
+        assert!(general_fitness(&[f64::NAN; 12]).is_err());
+    }
 
     #[test]
     fn eq10a_tie_gives_minus_zero() {
@@ -959,6 +1152,47 @@ mod tests {
         assert!((0.0 / -v).is_nan());
         assert_eq!(eq10a_as_written(-1.0, -0.17), -1.0);
         assert!((eq10a_as_written(0.5, -0.17) - -0.158_983_184_227_252_02).abs() < 1e-15);
+    }
+
+    /// The skipped `exp` changes no bit: against the formula with the call, over ordinary,
+    /// tied, overflowing, underflowing and non-finite inputs.
+    #[test]
+    fn eq10a_without_the_exp_call_is_the_formula() {
+        let with_exp = |f_up: f64, f_up_max: f64| {
+            let below = f64::from(u8::from(f_up < f_up_max));
+            let above = f64::from(u8::from(f_up > f_up_max));
+            f_up * below + above * f_up_max * ((f_up_max - f_up) / 10.0).exp()
+        };
+        let values = [
+            0.0,
+            -0.0,
+            1e-300,
+            -0.17,
+            0.17,
+            -1.0,
+            5.0,
+            -7000.0,
+            -7097.8,
+            -7200.0,
+            7200.0,
+            8000.0,
+            -1e6,
+            1e6,
+            f64::INFINITY,
+            -f64::INFINITY,
+            f64::NAN,
+            f64::MAX,
+            -f64::MAX,
+        ];
+        for &a in &values {
+            for &b in &values {
+                let (x, y) = (eq10a_as_written(a, b), with_exp(a, b));
+                assert!(
+                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                    "eq10a({a:e}, {b:e}) = {x:e}, formula {y:e}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -85,8 +85,8 @@ pub use corrected::{
 };
 pub use faithful::{
     FindVars, GeneralReport, ListingGeometry, ListingSeries, PolyhedronBranch, SingleValueInputs,
-    SingleValueReport, SolidKind, find_vars, polyhedron_branch, rolling_check_general,
-    single_value, single_value_with_geometry,
+    SingleValueReport, SolidKind, find_vars, general_fitness, polyhedron_branch,
+    rolling_check_general, single_value, single_value_with_geometry,
 };
 pub use idealness::{IDEALNESS_TABLE, IdealnessParams, IdealnessTerm, fitness, idealness};
 pub use series_csv::{AnalyticSeries, SERIES_CSV_HEADER, series_csv};

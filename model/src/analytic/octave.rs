@@ -7,8 +7,8 @@
 //! |---|---|
 //! | `x^2`, `x.^p` on a *scalar* call the C library `pow` (not `x*x`) | [`pow`] |
 //! | `v.^2` on a *matrix* is `v.*v` | written as `v * v` at the call site |
-//! | `0:h:T` has Octave's tolerant element count; `t(i) == (i-1)*h` [Q10] | [`colon_range`] |
-//! | `max`/`min` skip NaN, return NaN only if all are NaN; ties keep the first [Q7] | [`max_skip_nan`], [`min_skip_nan`] |
+//! | `0:h:T` has Octave's tolerant element count; `t(i) == (i-1)*h` [Q10] | [`colon_elements`] |
+//! | `max`/`min` skip NaN, return NaN only if all are NaN; ties keep the first [Q7] | [`SkipNan`], [`min_skip_nan`] |
 //! | `cross(A, B)` works along the first dimension of length 3 (rows when N = 3) [Q9] | [`cross_listing`] |
 //! | `if v` is true iff `v` is non-empty and every element is non-zero [Q1, Q6] | [`if_all`] |
 //! | `find(x == min(x))` returns every tie; `-0 == 0` [Q4] | [`find_min_ties`] |
@@ -35,16 +35,13 @@ pub(crate) fn pow(x: f64, y: f64) -> f64 {
 /// element is within `3 eps` of the limit). For the listings' grids this is
 /// `floor(2 pi tsnum) + 1` (checked in Octave for 1501 omegas, [Q10]). Elements: `i * inc`,
 /// the final one clipped to `limit` (Octave's `final_value`).
-pub(crate) fn colon_range(inc: f64, limit: f64) -> Vec<f64> {
+pub(crate) fn colon_elements(inc: f64, limit: f64) -> impl ExactSizeIterator<Item = f64> {
     debug_assert!(inc > 0.0 && inc.is_finite() && limit >= 0.0 && limit.is_finite());
     let n = colon_len(0.0, inc, limit);
-    let mut t: Vec<f64> = (0..n).map(|i| i as f64 * inc).collect();
-    if let Some(last) = t.last_mut() {
-        if *last > limit {
-            *last = limit;
-        }
-    }
-    t
+    (0..n).map(move |i| {
+        let t = i as f64 * inc;
+        if i + 1 == n && t > limit { limit } else { t }
+    })
 }
 
 /// Octave 7 `range<double>` element count for `base:inc:limit` with `inc > 0`, `limit >= base`.
@@ -86,25 +83,50 @@ fn tolerant_eq(u: f64, v: f64, ct: f64) -> bool {
 /// `max(x)` of a column: NaN entries are skipped, NaN only if every entry is NaN (or the column
 /// is empty — MATLAB would return `[]`, the callers treat that as NaN); `+Inf` wins; on ties
 /// the first is kept.
-pub(crate) fn max_skip_nan(x: &[f64]) -> f64 {
-    let mut best = f64::NAN;
-    for &v in x {
-        if !v.is_nan() && (best.is_nan() || v > best) {
-            best = v;
-        }
-    }
-    best
+/// `min(x)` of a column, with [`SkipNan`]'s rules.
+pub(crate) fn min_skip_nan(x: &[f64]) -> f64 {
+    let mut m = SkipNan::new();
+    x.iter().for_each(|&v| m.push(v));
+    m.min
 }
 
-/// `min(x)` of a column, with the same NaN rules as [`max_skip_nan`].
-pub(crate) fn min_skip_nan(x: &[f64]) -> f64 {
-    let mut best = f64::NAN;
-    for &v in x {
-        if !v.is_nan() && (best.is_nan() || v < best) {
-            best = v;
+/// Running `max(x)` and `min(x)` of a column fed in order, with MATLAB's rules: NaN
+/// skipped (NaN only if every entry is NaN, or none was fed), the first of equal values kept (so `[0, -0]` gives `0`, `[-0, 0]` gives `-0`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SkipNan {
+    /// The maximum so far (NaN while every entry was NaN).
+    pub(crate) max: f64,
+    /// The minimum so far.
+    pub(crate) min: f64,
+}
+
+impl SkipNan {
+    pub(crate) fn new() -> Self {
+        Self {
+            max: f64::NAN,
+            min: f64::NAN,
         }
     }
-    best
+
+    /// Feeds `v` to the maximum only (the minimum is then not meaningful).
+    #[inline]
+    pub(crate) fn push_max(&mut self, v: f64) {
+        if !v.is_nan() && (self.max.is_nan() || v > self.max) {
+            self.max = v;
+        }
+    }
+
+    #[inline]
+    pub(crate) fn push(&mut self, v: f64) {
+        if !v.is_nan() {
+            if self.max.is_nan() || v > self.max {
+                self.max = v;
+            }
+            if self.min.is_nan() || v < self.min {
+                self.min = v;
+            }
+        }
+    }
 }
 
 /// `find(x == min(x))` as 0-based indices: every index equal to the NaN-skipping minimum
@@ -155,7 +177,7 @@ pub(crate) fn cross_listing(a: &[[f64; 3]], b: &[[f64; 3]]) -> Vec<[f64; 3]> {
     }
 }
 
-fn cross3(x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
+pub(crate) fn cross3(x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
     [
         x[1] * y[2] - x[2] * y[1],
         x[2] * y[0] - x[0] * y[2],
@@ -165,6 +187,16 @@ fn cross3(x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
 
 #[cfg(test)]
 mod tests {
+    fn colon_elements_vec(inc: f64, limit: f64) -> Vec<f64> {
+        colon_elements(inc, limit).collect()
+    }
+
+    fn max_of(x: &[f64]) -> f64 {
+        let mut m = SkipNan::new();
+        x.iter().for_each(|&v| m.push(v));
+        m.max
+    }
+
     use super::*;
     use std::f64::consts::PI;
 
@@ -173,7 +205,7 @@ mod tests {
         for tsnum in [10.0_f64, 100.0] {
             for k in 0..=1500 {
                 let omega = 11.5 + 1.5 * k as f64 / 1500.0;
-                let t = colon_range(1.0 / (tsnum * omega), 2.0 * PI / omega);
+                let t = colon_elements_vec(1.0 / (tsnum * omega), 2.0 * PI / omega);
                 assert_eq!(t.len(), (2.0 * PI * tsnum).floor() as usize + 1);
             }
         }
@@ -181,16 +213,19 @@ mod tests {
 
     #[test]
     fn range_includes_an_exact_limit() {
-        assert_eq!(colon_range(0.1, 1.0).len(), 11);
-        assert_eq!(colon_range(0.25, 1.0), vec![0.0, 0.25, 0.5, 0.75, 1.0]);
-        assert_eq!(colon_range(2.0, 1.0), vec![0.0]);
+        assert_eq!(colon_elements_vec(0.1, 1.0).len(), 11);
+        assert_eq!(
+            colon_elements_vec(0.25, 1.0),
+            vec![0.0, 0.25, 0.5, 0.75, 1.0]
+        );
+        assert_eq!(colon_elements_vec(2.0, 1.0), vec![0.0]);
     }
 
     #[test]
     fn max_min_skip_nan_and_keep_inf() {
-        assert_eq!(max_skip_nan(&[1.0, f64::NAN, 3.0]), 3.0);
-        assert_eq!(max_skip_nan(&[f64::NAN, 1.0, f64::INFINITY]), f64::INFINITY);
-        assert!(max_skip_nan(&[f64::NAN, f64::NAN]).is_nan());
+        assert_eq!(max_of(&[1.0, f64::NAN, 3.0]), 3.0);
+        assert_eq!(max_of(&[f64::NAN, 1.0, f64::INFINITY]), f64::INFINITY);
+        assert!(max_of(&[f64::NAN, f64::NAN]).is_nan());
         assert_eq!(min_skip_nan(&[f64::NAN, 2.0, -1.0]), -1.0);
     }
 

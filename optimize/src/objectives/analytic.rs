@@ -1,8 +1,9 @@
 //! The `analytic` objective: the report's continuous test, `rolling_check_general` with
-//! `find_vars` (12 genes, the listing's own fixed ranges), fitness = work + idealness / 160.
+//! `find_vars` (12 genes, the listing's own fixed ranges), fitness = work + idealness / 160,
+//! through its one-pass form `general_fitness` (the same double, no allocation).
 
 use crate::objective::Objective;
-use polyroll_model::analytic::faithful::rolling_check_general;
+use polyroll_model::analytic::faithful::general_fitness;
 
 /// The report's 12-gene analytical fitness, exactly as its MATLAB GA evaluates it.
 #[derive(Debug, Clone, Copy, Default)]
@@ -17,8 +18,6 @@ impl Objective for AnalyticObjective {
         let g: [f64; 12] = genes
             .try_into()
             .map_err(|_| format!("the analytic objective has 12 genes, got {}", genes.len()))?;
-        rolling_check_general(&g)
-            .map(|r| r.fitness)
-            .map_err(|e| e.to_string())
+        general_fitness(&g).map_err(|e| e.to_string())
     }
 }
