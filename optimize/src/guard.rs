@@ -117,6 +117,18 @@ pub struct FailureStats {
 }
 
 impl FailureStats {
+    /// Adds `later`'s counts; its first message counts only if this has none (`later` comes
+    /// after this in index order).
+    pub fn merge(&mut self, later: &FailureStats) {
+        self.total += later.total;
+        self.errors += later.errors;
+        self.non_finite += later.non_finite;
+        self.panics += later.panics;
+        if self.first_message.is_none() {
+            self.first_message.clone_from(&later.first_message);
+        }
+    }
+
     /// Counts one failure.
     pub fn record(&mut self, failure: &Failure) {
         self.total += 1;

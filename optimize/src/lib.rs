@@ -10,7 +10,7 @@
 //!   Failures (an `Err`, NaN, a panic) score [`RunSettings::failure_penalty`] and are counted
 //!   ([`Guarded`], [`FailureStats`]).
 //! - [`Method`]: one of [`GaParams`], [`FgaParams`], [`CmaesParams`], [`NelderMeadParams`],
-//!   [`HybridParams`]; serde-configurable (`method = "cmaes"` beside the parameters).
+//!   [`HybridParams`], [`Grid4Params`] (the report's 4-value grid); serde-configurable (`method = "cmaes"` beside the parameters).
 //! - [`RunSettings`]: seed, [`Budget`] (evaluations and/or generations, optional target), penalty.
 //! - [`optimize`] runs to the end; [`Optimizer`] steps generation by generation or runs with a
 //!   callback ([`Progress`]); [`Checkpoint`] (JSON) and [`resume`] continue a killed run.
@@ -74,8 +74,9 @@ pub use error::{OptimizeError, Result};
 pub use gene::{GeneKind, GeneSpec};
 pub use guard::{Failure, FailureKind, FailureStats, Guarded, Scored};
 pub use methods::{
-    CmaesParams, FgaParams, GaParams, GlobalMethod, HybridParams, LocalMethod, Method, MethodKind,
-    MethodState, NelderMeadParams, ParentPool, Selection,
+    CmaesParams, FgaParams, GRID4_MAX_GENES, GaParams, GlobalMethod, Grid4Params, Grid4State,
+    HybridParams, LocalMethod, Method, MethodKind, MethodState, NelderMeadParams, ParentPool,
+    Selection,
 };
 pub use objective::{FnObjective, Objective};
 pub use record::{GenerationRecord, Individual, RunResult};

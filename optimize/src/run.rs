@@ -20,7 +20,7 @@ use crate::evaluate::Generation;
 use crate::guard::{FailureStats, Guarded};
 use crate::methods::{Method, MethodState};
 use crate::objective::Objective;
-use crate::record::{GenerationRecord, Individual, RunResult, mean_stdev};
+use crate::record::{GenerationRecord, Individual, RunResult};
 use crate::settings::RunSettings;
 
 /// A run in progress: method, settings, state and everything recorded so far.
@@ -199,6 +199,16 @@ impl Optimizer {
 
     /// Runs one generation. `Ok(None)` when the run has ended (see [`Optimizer::stop_reason`]).
     pub fn step(&mut self, objective: &dyn Objective) -> Result<Option<&GenerationRecord>> {
+        self.step_observing(objective, &mut |_, _| {})
+    }
+
+    /// [`Optimizer::step`], calling `progress(done, total)` during a generation that evaluates
+    /// in windows (a grid4 round of 4^d combinations), for a progress bar with an ETA.
+    pub fn step_observing(
+        &mut self,
+        objective: &dyn Objective,
+        progress: &mut dyn FnMut(u64, u64),
+    ) -> Result<Option<&GenerationRecord>> {
         if objective.dimension() != self.dimension {
             return Err(OptimizeError::DimensionMismatch {
                 what: "objective.dimension()".into(),
@@ -223,9 +233,11 @@ impl Optimizer {
             self.generation,
             self.best.as_ref(),
             &mut self.failures,
+            progress,
         );
         let output = self.method.step(&mut self.state, &mut generation)?;
         let evaluated = std::mem::take(&mut generation.evaluated);
+        let count = generation.count();
 
         // 3. best: first strictly better individual in index order replaces it
         let mut generation_best = f64::NEG_INFINITY;
@@ -242,8 +254,8 @@ impl Optimizer {
         let best = self.best.as_ref().map_or(generation_best, |b| b.fitness);
 
         // 4. record
-        self.evaluations += evaluated.len() as u64;
-        let (mean, stdev) = mean_stdev(&output.population_fitness);
+        self.evaluations += count;
+        let (mean, stdev) = output.population;
         self.history.push(GenerationRecord {
             generation: self.generation,
             method: output.kind,

@@ -47,6 +47,7 @@ use crate::evaluate::{Generation, rank_descending};
 use crate::stream::{Purpose, normal, unit};
 
 use super::{MethodKind, StepOutput};
+use crate::record::mean_stdev;
 
 /// Parameters of CMA-ES.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -388,7 +389,7 @@ impl CmaesParams {
         };
 
         StepOutput {
-            population_fitness: fitness,
+            population: mean_stdev(&fitness),
             kind: MethodKind::Cmaes,
             converged,
         }

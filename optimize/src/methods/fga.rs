@@ -37,6 +37,7 @@ use crate::stream::{Purpose, index_below, unit};
 
 use super::ga::random_population;
 use super::{MethodKind, StepOutput, check_population};
+use crate::record::mean_stdev;
 
 /// How parents are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -171,7 +172,7 @@ impl FgaParams {
         state.population = next;
 
         StepOutput {
-            population_fitness: fitness,
+            population: mean_stdev(&fitness),
             kind: MethodKind::Fga,
             converged: None,
         }

@@ -32,6 +32,7 @@ use crate::record::Individual;
 use crate::stream::{Purpose, index_below, stream, unit};
 
 use super::{MethodKind, StepOutput, check_population};
+use crate::record::mean_stdev;
 
 /// Where children draw their genes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -172,7 +173,7 @@ impl GaParams {
         state.population = children;
 
         StepOutput {
-            population_fitness: fitness,
+            population: mean_stdev(&fitness),
             kind: MethodKind::Ga,
             converged: None,
         }

@@ -12,10 +12,12 @@
 //! | [`Method::Cmaes`] | `cmaes.rs` | sample lambda points, repair + penalty, update mean, paths, C, sigma |
 //! | [`Method::NelderMead`] | `nelder_mead.rs` | one reflect/expand/contract/shrink iteration (or a (re)start) |
 //! | [`Method::Hybrid`] | `hybrid.rs` | a GA generation, or, once the GA's share is spent, a local step from its best |
+//! | [`Method::Grid4`] | `grid4.rs` | the report's 4-value grid: every combination (streamed), then shrink the box |
 
 mod cmaes;
 mod fga;
 mod ga;
+mod grid4;
 mod hybrid;
 mod nelder_mead;
 
@@ -27,11 +29,12 @@ use crate::evaluate::Generation;
 pub use cmaes::{CmaesParams, CmaesState};
 pub use fga::{FgaParams, FgaState, Selection};
 pub use ga::{GaParams, GaState, ParentPool};
+pub use grid4::{GRID4_MAX_GENES, Grid4Params, Grid4State};
 pub use hybrid::{GlobalMethod, HybridParams, HybridPhase, HybridState, LocalMethod};
 pub use nelder_mead::{NelderMeadParams, NelderMeadState, Vertex};
 
 /// An optimization method with its parameters. In a config: `method = "ga" | "fga" | "cmaes" |
-/// "nelder-mead" | "hybrid"` beside the parameters, each defaulting as documented.
+/// "nelder-mead" | "hybrid" | "grid4"` beside the parameters, each defaulting as documented.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "method", rename_all = "kebab-case")]
 pub enum Method {
@@ -45,6 +48,8 @@ pub enum Method {
     NelderMead(NelderMeadParams),
     /// A GA, then local search from its best.
     Hybrid(HybridParams),
+    /// The report's shrinking 4-value grid.
+    Grid4(Grid4Params),
 }
 
 /// Which method ran a generation (recorded in [`crate::GenerationRecord::method`]).
@@ -59,6 +64,8 @@ pub enum MethodKind {
     Cmaes,
     /// Nelder-Mead.
     NelderMead,
+    /// The 4-value grid.
+    Grid4,
 }
 
 impl MethodKind {
@@ -69,6 +76,7 @@ impl MethodKind {
             MethodKind::Fga => "fga",
             MethodKind::Cmaes => "cmaes",
             MethodKind::NelderMead => "nelder-mead",
+            MethodKind::Grid4 => "grid4",
         }
     }
 }
@@ -87,12 +95,15 @@ pub enum MethodState {
     NelderMead(NelderMeadState),
     /// See [`HybridState`].
     Hybrid(HybridState),
+    /// See [`Grid4State`].
+    Grid4(Grid4State),
 }
 
 /// What a step reports besides the individuals it evaluated.
 pub(crate) struct StepOutput {
-    /// Fitness of the method's population after the step, for the record's mean and stdev.
-    pub(crate) population_fitness: Vec<f64>,
+    /// Mean and sample standard deviation of the fitness of the method's population after the
+    /// step (for grid4: of every combination of the round), for the record.
+    pub(crate) population: (f64, f64),
     /// Which method ran the step.
     pub(crate) kind: MethodKind,
     /// Set when the method has nothing left to do.
@@ -112,6 +123,7 @@ impl Method {
             Method::Cmaes(_) => "cmaes",
             Method::NelderMead(_) => "nelder-mead",
             Method::Hybrid(_) => "hybrid",
+            Method::Grid4(_) => "grid4",
         }
     }
 
@@ -129,6 +141,7 @@ impl Method {
             Method::Cmaes(p) => p.validate("cmaes", dimension, true),
             Method::NelderMead(p) => p.validate("nelder_mead", dimension, true),
             Method::Hybrid(p) => p.validate(dimension),
+            Method::Grid4(p) => p.validate(dimension),
         }
     }
 
@@ -142,6 +155,7 @@ impl Method {
                 MethodState::NelderMead(p.init(dimension, p.initial_point.clone(), None))
             }
             Method::Hybrid(p) => MethodState::Hybrid(p.init(dimension, seed)),
+            Method::Grid4(p) => MethodState::Grid4(p.init(dimension)),
         }
     }
 
@@ -157,6 +171,7 @@ impl Method {
             (Method::Cmaes(p), MethodState::Cmaes(s)) => Ok(p.step(s, generation)),
             (Method::NelderMead(p), MethodState::NelderMead(s)) => Ok(p.step(s, generation)),
             (Method::Hybrid(p), MethodState::Hybrid(s)) => p.step(s, generation),
+            (Method::Grid4(p), MethodState::Grid4(s)) => Ok(p.step(s, generation)),
             _ => Err(state_mismatch(self.name())),
         }
     }
@@ -169,6 +184,7 @@ impl Method {
             (Method::Cmaes(_), MethodState::Cmaes(s)) => s.lambda as u64,
             (Method::NelderMead(_), MethodState::NelderMead(s)) => s.max_next_evaluations(),
             (Method::Hybrid(p), MethodState::Hybrid(s)) => p.max_next_evaluations(s),
+            (Method::Grid4(_), MethodState::Grid4(s)) => grid4::combinations(s.lo.len()),
             _ => 0,
         }
     }
@@ -181,6 +197,7 @@ impl Method {
             (Method::Cmaes(p), MethodState::Cmaes(s)) => s.check(p, dimension),
             (Method::NelderMead(_), MethodState::NelderMead(s)) => s.check(dimension),
             (Method::Hybrid(p), MethodState::Hybrid(s)) => s.check(p, dimension),
+            (Method::Grid4(_), MethodState::Grid4(s)) => s.check(dimension),
             _ => Err(state_mismatch(self.name())),
         }
     }

@@ -37,6 +37,7 @@ use crate::evaluate::Generation;
 use crate::stream::{Purpose, unit};
 
 use super::{MethodKind, StepOutput};
+use crate::record::mean_stdev;
 
 /// Parameters of bounded Nelder-Mead.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -150,7 +151,8 @@ impl NelderMeadParams {
         } else {
             iterate(&mut state.simplex, generation);
         }
-        let population_fitness: Vec<f64> = state.simplex.iter().map(|v| v.fitness).collect();
+        let fitness: Vec<f64> = state.simplex.iter().map(|v| v.fitness).collect();
+        let population = mean_stdev(&fitness);
 
         // converged? then restart around the best point so far, or stop
         let mut converged = None;
@@ -177,7 +179,7 @@ impl NelderMeadParams {
             }
         }
         StepOutput {
-            population_fitness,
+            population,
             kind: MethodKind::NelderMead,
             converged,
         }

@@ -3,7 +3,7 @@
 
 use polyroll_optimize::test_functions::Sphere;
 use polyroll_optimize::{
-    CmaesParams, FgaParams, GaParams, GlobalMethod, HybridParams, LocalMethod, Method,
+    CmaesParams, FgaParams, GaParams, GlobalMethod, Grid4Params, HybridParams, LocalMethod, Method,
     NelderMeadParams, Objective, Selection,
 };
 
@@ -125,5 +125,6 @@ pub fn all_methods() -> Vec<(&'static str, Method)> {
                 }),
             }),
         ),
+        ("grid4", Method::Grid4(Grid4Params::default())),
     ]
 }
