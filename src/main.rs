@@ -32,6 +32,8 @@ enum Command {
     Validate(commands::validate::ValidateArgs),
     /// Optimize a design or gait (GA, CMA-ES, Nelder-Mead).
     Optimize(commands::optimize::OptimizeArgs),
+    /// A 1D or 2D grid of rollouts over config fields: sweep.csv and one map per metric.
+    Sweep(commands::sweep::SweepArgs),
     /// AX-12+ servo schedules for the prototype (CSV, RoboPlus .mtn, SYNC_WRITE packets).
     Schedule(commands::schedule::ScheduleArgs),
 }
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         Command::Validate(a) => commands::validate::run(a),
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Schedule(a) => commands::schedule::run(a),
+        Command::Sweep(a) => commands::sweep::run(a),
     };
     match result {
         Ok(code) => code,

@@ -613,6 +613,18 @@ impl Config {
         Ok(())
     }
 
+    /// The numeric field at a dotted `path` (`drive.omega`, `ground.friction`), as the TOML form
+    /// holds it; None for a missing or non-numeric field.
+    pub fn value_at(&self, path: &str) -> Option<f64> {
+        let value = toml::Value::try_from(self).ok()?;
+        let mut node = &value;
+        for key in path.split('.') {
+            node = node.get(key)?;
+        }
+        node.as_float()
+            .or_else(|| node.as_integer().map(|i| i as f64))
+    }
+
     /// The configuration as TOML text (loadable again).
     pub fn to_toml(&self) -> String {
         toml::to_string_pretty(self).unwrap_or_default()

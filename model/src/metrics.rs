@@ -28,7 +28,7 @@ pub const TOUCH_GAP: f64 = 1e-4;
 pub const HOP_PENALTY_CLEARANCE: f64 = 0.01;
 
 /// The summary of a rollout (`summary.json`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Summary {
     /// Time step, s.
     pub dt: f64,

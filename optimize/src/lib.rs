@@ -65,6 +65,7 @@ mod record;
 mod run;
 mod settings;
 mod stream;
+pub mod sweep;
 pub mod test_functions;
 
 pub use bounds::Bounds;

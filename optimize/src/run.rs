@@ -386,6 +386,17 @@ impl Optimizer {
         by_evaluations.max(by_generations).clamp(0.0, 1.0)
     }
 
+    /// The share of the budget the next generation will use at most, in [0, 1] (to move a
+    /// progress bar within a long generation).
+    pub fn next_share(&self) -> f64 {
+        let budget = &self.settings.budget;
+        let by_evaluations = budget.max_evaluations.map_or(0.0, |m| {
+            self.method.max_next_evaluations(&self.state) as f64 / m as f64
+        });
+        let by_generations = budget.max_generations.map_or(0.0, |m| 1.0 / m as f64);
+        by_evaluations.max(by_generations).clamp(0.0, 1.0)
+    }
+
     /// Wall-clock seconds so far, over all sessions.
     pub fn wall_s(&self) -> f64 {
         self.wall_before_s

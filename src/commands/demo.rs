@@ -37,6 +37,7 @@ pub fn run(args: &DemoArgs) -> anyhow::Result<ExitCode> {
     super::demo_parts::validation(out, &mut summary)?;
     super::demo_parts::optimizer(out, &mut summary)?;
     super::demo_parts::schedule(out, &mut summary)?;
+    super::demo_parts::map(out, &mut summary)?;
     println!("\nsummary");
     for (k, v) in &summary {
         println!("  {k:44} {v}");

@@ -103,6 +103,42 @@ pub fn schedule(out: &Path, summary: &mut Vec<(String, String)>) -> anyhow::Resu
     Ok(())
 }
 
+/// Sides of the demo's map: faces per 30 s of `octagon-rolling` over omega x r1.
+pub const MAP_SIDE: usize = 20;
+
+/// 8. Where the octagon's gait rolls: `polyroll sweep` over (drive.omega, drive.r1).
+pub fn map(out: &Path, summary: &mut Vec<(String, String)>) -> anyhow::Result<()> {
+    println!(
+        "\n8. where octagon-rolling rolls: faces per 30 s over drive.omega x drive.r1 ({MAP_SIDE} x {MAP_SIDE} rollouts)"
+    );
+    let dir = out.join("map_octagon");
+    let dir_s = dir.to_string_lossy().into_owned();
+    let grid = format!("drive.omega=7:12:{MAP_SIDE},drive.r1=0.05:0.14:{MAP_SIDE}");
+    let start = std::time::Instant::now();
+    invoke(
+        &[
+            "--preset",
+            "octagon-rolling",
+            "--grid",
+            &grid,
+            "--metric",
+            "faces_net",
+            "--quiet",
+            "--out",
+            &dir_s,
+        ],
+        super::sweep::run,
+    )?;
+    summary.push((
+        "map: faces over omega x r1".into(),
+        format!(
+            "map_octagon/map_faces_net.svg ({:.0} s)",
+            start.elapsed().as_secs_f64()
+        ),
+    ));
+    Ok(())
+}
+
 /// The 3D replay of a rollout: `{file}_replay.html`.
 pub fn replay(
     out: &Path,

@@ -11,4 +11,5 @@ pub mod presets;
 pub mod schedule;
 pub mod simulate;
 pub mod source;
+pub mod sweep;
 pub mod validate;

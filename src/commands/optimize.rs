@@ -9,8 +9,8 @@ use polyroll_optimize::objectives::{
     AnalyticObjective, ConfigGene, SimObjective, SimScore, default_sim_genes, parse_genes,
 };
 use polyroll_optimize::{
-    Budget, Checkpoint, CmaesParams, FgaParams, GaParams, HybridParams, Method, NelderMeadParams,
-    Objective, Optimizer, RunSettings,
+    Budget, Checkpoint, CmaesParams, FgaParams, GRID4_MAX_GENES, GaParams, Grid4Params,
+    HybridParams, Method, NelderMeadParams, Objective, Optimizer, RunSettings,
 };
 use std::io::IsTerminal;
 use std::path::Path;
@@ -40,6 +40,10 @@ pub enum MethodName {
     NelderMead,
     /// A GA, then local search from its best.
     Hybrid,
+    /// The report's shrinking 4-value grid: every combination of 4 values per gene, then each
+    /// range shrinks to 2/3 (best value in the middle) or 1/3 (at an edge); 4^d evaluations a
+    /// round.
+    Grid4,
 }
 
 /// Arguments of `polyroll optimize`.
@@ -60,14 +64,15 @@ pub struct OptimizeArgs {
     /// Seed of the run: the same seed gives the same result on any number of threads.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Generations to run.
-    #[arg(long)]
+    /// Generations to run (for grid4: rounds; default 3 rounds for grid4, 30 generations
+    /// otherwise).
+    #[arg(long, visible_alias = "rounds")]
     pub generations: Option<u64>,
     /// Population size (per generation).
     #[arg(long)]
     pub population: Option<usize>,
     /// Largest number of fitness evaluations.
-    #[arg(long)]
+    #[arg(long, visible_alias = "max-evaluations")]
     pub budget: Option<u64>,
     /// Worker threads (default: all cores).
     #[arg(long)]
@@ -196,8 +201,44 @@ fn method(args: &OptimizeArgs, dimension: usize) -> Method {
             let _ = dimension;
             Method::Hybrid(HybridParams::default())
         }
+        MethodName::Grid4 => Method::Grid4(Grid4Params::default()),
     }
 }
+
+/// grid4's cost up front: 4^d evaluations a round, refused when the rounds asked for cannot fit
+/// the evaluation budget (one line with the counts), so that nothing runs for hours by surprise.
+fn check_grid4_budget(args: &OptimizeArgs, dimension: usize) -> anyhow::Result<()> {
+    if args.method != MethodName::Grid4 {
+        return Ok(());
+    }
+    if dimension > GRID4_MAX_GENES {
+        bail!(
+            "--method grid4 over {dimension} genes: 4^{dimension} evaluations a round; allowed at most {GRID4_MAX_GENES} genes"
+        );
+    }
+    if args.population.is_some() {
+        bail!("--population does not apply to grid4 (a round is every 4^d combination)");
+    }
+    let per_round = 4u64.pow(dimension as u32);
+    let rounds = args.generations.unwrap_or(GRID4_DEFAULT_ROUNDS);
+    if let Some(max) = args.budget {
+        let need = per_round.saturating_mul(rounds);
+        if args.generations.is_some() && need > max {
+            bail!(
+                "--method grid4 over {dimension} genes: {rounds} rounds x 4^{dimension} = {need} evaluations exceed --max-evaluations {max}"
+            );
+        }
+        if per_round > max {
+            bail!(
+                "--method grid4 over {dimension} genes: one round is 4^{dimension} = {per_round} evaluations, above --max-evaluations {max}"
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Rounds of grid4 when neither --rounds nor --max-evaluations is given.
+const GRID4_DEFAULT_ROUNDS: u64 = 3;
 
 /// Runs the command.
 pub fn run(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
@@ -206,6 +247,7 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let checkpoint_path = args.out.join("checkpoint.json");
+    check_grid4_budget(args, objective.dimension())?;
     let mut optimizer = if args.resume {
         let cp = Checkpoint::load(&checkpoint_path)
             .with_context(|| format!("--resume: reading {}", checkpoint_path.display()))?;
@@ -215,6 +257,9 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
             (Some(g), Some(e)) => Budget::generations(g).with_evaluations(e),
             (Some(g), None) => Budget::generations(g),
             (None, Some(e)) => Budget::evaluations(e),
+            (None, None) if args.method == MethodName::Grid4 => {
+                Budget::generations(GRID4_DEFAULT_ROUNDS)
+            }
             (None, None) => Budget::generations(30),
         };
         let settings = RunSettings::new(args.seed, budget).recording_individuals();
@@ -238,7 +283,20 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
     });
     let start = std::time::Instant::now();
     pool.install(|| -> anyhow::Result<()> {
-        while let Some(record) = optimizer.step(objective)?.cloned() {
+        loop {
+            // Within a long generation (a grid4 round) the bar moves by the share evaluated.
+            let (done_before, share) = (optimizer.fraction_done(), optimizer.next_share());
+            let generation = optimizer.generation();
+            let mut within = |done: u64, total: u64| {
+                if let Some(b) = &bar {
+                    let f = done_before + share * done as f64 / total.max(1) as f64;
+                    b.set_position((f.min(1.0) * 1000.0) as u64);
+                    b.set_message(format!("{generation}: evaluated {done} of {total}"));
+                }
+            };
+            let Some(record) = optimizer.step_observing(objective, &mut within)?.cloned() else {
+                break;
+            };
             let rate = record.evaluations as f64 / start.elapsed().as_secs_f64().max(1e-9);
             if let Some(b) = &bar {
                 b.set_position((optimizer.fraction_done() * 1000.0) as u64);

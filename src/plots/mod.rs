@@ -1,11 +1,13 @@
 //! SVG plots (plotters): one function per figure, each returning the SVG text.
 
 mod figure4;
+mod heatmap;
 mod history;
 mod servos;
 mod trajectory;
 
 pub use figure4::{Figure4, figure4_svg};
+pub use heatmap::{MapData, map_svg};
 pub use history::history_svg;
 pub use servos::servos_svg;
 pub use trajectory::trajectory_svg;
