@@ -176,3 +176,38 @@ fn bad_input_exits_2_with_one_line_and_writes_nothing() {
         assert!(!dir.exists(), "{grid}: {} was written", dir.display());
     }
 }
+
+#[test]
+fn the_octagon_gait_sits_inside_its_rolling_region() {
+    // 5 x 5 rollouts of 30 s around octagon-rolling's (omega, r1) = (9.288, 0.1058): the grid
+    // point nearest the design and its four neighbours roll (>= 10 net faces forward).
+    let dir = scratch("region");
+    let d = dir.to_string_lossy().into_owned();
+    let (code, _, err) = polyroll(&[
+        "sweep",
+        "--preset",
+        "octagon-rolling",
+        "--grid",
+        "drive.omega=8.788:9.788:5,drive.r1=0.0958:0.1158:5",
+        "--quiet",
+        "--out",
+        &d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let mut csv = csv::Reader::from_path(dir.join("sweep.csv")).unwrap();
+    let faces = csv
+        .headers()
+        .unwrap()
+        .iter()
+        .position(|h| h == "faces_net")
+        .unwrap();
+    let f: Vec<f64> = csv
+        .records()
+        .map(|r| r.unwrap()[faces].parse().unwrap())
+        .collect();
+    let at = |i: usize, j: usize| f[j * 5 + i];
+    for (i, j) in [(2, 2), (1, 2), (3, 2), (2, 1), (2, 3)] {
+        assert!(at(i, j) >= 10.0, "point ({i}, {j}): {} faces", at(i, j));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
