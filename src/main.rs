@@ -32,6 +32,10 @@ enum Command {
     Validate(commands::validate::ValidateArgs),
     /// Optimize a design or gait (GA, CMA-ES, Nelder-Mead).
     Optimize(commands::optimize::OptimizeArgs),
+    /// The AX-12+ servos on a serial port: scan, set fields, or emulate a bus on a pty.
+    Servos(commands::servos::ServosArgs),
+    /// Stream a schedule to the servos, log what they did, stop safely.
+    Play(commands::play::PlayArgs),
     /// A 1D or 2D grid of rollouts over config fields: sweep.csv and one map per metric.
     Sweep(commands::sweep::SweepArgs),
     /// AX-12+ servo schedules for the prototype (CSV, RoboPlus .mtn, SYNC_WRITE packets).
@@ -59,6 +63,8 @@ fn main() -> ExitCode {
         Command::Optimize(a) => commands::optimize::run(a),
         Command::Schedule(a) => commands::schedule::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
+        Command::Servos(a) => commands::servos::run(a),
+        Command::Play(a) => commands::play::run(a),
     };
     match result {
         Ok(code) => code,

@@ -5,11 +5,17 @@
 //! [`TORQUE_ENABLE`] on are RAM: they reset at power-up, so Moving Speed must be re-sent after any
 //! reconnect (source: ROBOTIS e-Manual, AX-12A control table; `reference/hardware.md`).
 
+/// Model number (EEPROM, read-only, 2 bytes; 12 for the AX-12 family).
+pub const MODEL_NUMBER: u8 = 0;
+/// Firmware version (EEPROM, read-only, 1 byte).
+pub const FIRMWARE_VERSION: u8 = 2;
 /// ID register (EEPROM, 1 byte, 0..=253).
 pub const ID: u8 = 3;
 /// Baud rate register (EEPROM, 1 byte): bps = 2 000 000 / (value + 1); see
 /// [`crate::protocol::baud_rate_bps`].
 pub const BAUD_RATE: u8 = 4;
+/// Return delay time (EEPROM, 1 byte, in 2 us units; default 250 = 500 us).
+pub const RETURN_DELAY_TIME: u8 = 5;
 /// Clockwise angle limit (EEPROM, 2 bytes, ticks).
 pub const CW_ANGLE_LIMIT: u8 = 6;
 /// Counter-clockwise angle limit (EEPROM, 2 bytes, ticks).
@@ -46,3 +52,5 @@ pub const PRESENT_TEMPERATURE: u8 = 43;
 pub const MOVING: u8 = 46;
 /// Punch (RAM, 2 bytes).
 pub const PUNCH: u8 = 48;
+/// Size of the control table (addresses 0..=49).
+pub const TABLE_SIZE: usize = 50;

@@ -96,9 +96,11 @@
 
 #![warn(missing_docs)]
 
+pub mod bus;
 pub mod closed_loop;
 pub mod control_table;
 pub mod drive_path;
+pub mod emulator;
 pub mod error;
 pub mod export_csv;
 pub mod export_mtn;
@@ -107,6 +109,7 @@ pub mod feasibility;
 pub mod kinematics;
 pub mod mapping;
 pub mod mtn;
+pub mod play;
 pub mod playback;
 pub mod protocol;
 pub mod report;

@@ -31,11 +31,10 @@ pub enum Format {
     Syncwrite,
 }
 
-/// Arguments of `polyroll schedule`.
-#[derive(Debug, Args)]
-pub struct ScheduleArgs {
-    #[command(flatten)]
-    pub source: ConfigSource,
+/// How the schedule is cut from the design: servos, pulleys, supply, steps (shared by
+/// `schedule` and `play`).
+#[derive(Debug, Args, Clone)]
+pub struct ScheduleShape {
     /// Number of servos; must match the strings (12 for an icosahedron, 4 for the octagon).
     #[arg(long, value_name = "N")]
     pub servos: Option<usize>,
@@ -64,6 +63,15 @@ pub struct ScheduleArgs {
     /// Write Moving Speed 0 ("no speed control": each servo as fast as it can).
     #[arg(long)]
     pub no_speed_control: bool,
+}
+
+/// Arguments of `polyroll schedule`.
+#[derive(Debug, Args)]
+pub struct ScheduleArgs {
+    #[command(flatten)]
+    pub source: ConfigSource,
+    #[command(flatten)]
+    pub shape: ScheduleShape,
     /// Export format.
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     pub format: Format,
@@ -85,7 +93,7 @@ pub struct ScheduleArgs {
 }
 
 /// Parses `1..12`, `1..=12` or `1,2,3`.
-fn parse_ids(text: &str) -> anyhow::Result<Vec<ServoId>> {
+pub fn parse_ids(text: &str) -> anyhow::Result<Vec<ServoId>> {
     let raw: Vec<u8> = if let Some((lo, hi)) = text.split_once("..") {
         let hi = hi.strip_prefix('=').unwrap_or(hi);
         let (lo, hi): (u8, u8) = (
@@ -110,18 +118,32 @@ fn parse_ids(text: &str) -> anyhow::Result<Vec<ServoId>> {
         .collect()
 }
 
-/// Runs the command.
-pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
-    let config = args.source.load()?;
+/// The design's schedule and its report (the closed loop run unless `closed_loop` is false).
+pub struct Built {
+    /// The schedule.
+    pub schedule: Schedule,
+    /// Its feasibility (and closed-loop) report.
+    pub report: ScheduleReport,
+    /// The servo model it was checked against.
+    pub servo: ServoSpec,
+}
+
+/// Loads the design and cuts its schedule as `shape` says.
+pub fn build(
+    source: &ConfigSource,
+    shape: &ScheduleShape,
+    closed_loop: bool,
+) -> anyhow::Result<Built> {
+    let config = source.load()?;
     let has_strings = config
         .mass
         .as_ref()
         .is_some_and(|m| m.suspension == "strings");
-    let config = with_string_suspension(&config, args.exit_radius)?;
+    let config = with_string_suspension(&config, shape.exit_radius)?;
     let robot = Robot::build(&config)?;
     let geometry = StringGeometry::from_robot(&robot)?;
     let count = geometry.string_count();
-    if let Some(servos) = args.servos {
+    if let Some(servos) = shape.servos {
         if servos != count {
             bail!(
                 "--servos {servos}: this design has {count} strings (12 for an icosahedron's \
@@ -130,23 +152,23 @@ pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let mut options = ScheduleOptions::new(count)?;
-    if let Some(ids) = &args.ids {
+    if let Some(ids) = &shape.ids {
         options.servo_ids = parse_ids(ids)?;
     }
-    if let Some(radius) = args.pulley_radius {
+    if let Some(radius) = shape.pulley_radius {
         options.mapping = StringMapping::pulley(radius)?;
     }
     options.servo = ServoSpec::ax12()
-        .with_supply_voltage(args.voltage)?
-        .with_load_derating(args.load_derating)?;
-    options.steps_per_cycle = args.steps_per_cycle;
-    options.cycles = args.cycles;
-    if args.no_speed_control {
+        .with_supply_voltage(shape.voltage)?
+        .with_load_derating(shape.load_derating)?;
+    options.steps_per_cycle = shape.steps_per_cycle;
+    options.cycles = shape.cycles;
+    if shape.no_speed_control {
         options.speed_command = SpeedCommand::NoSpeedControl;
     }
     let path = polyroll_hardware::DrivePath::from_robot(&robot)?;
     let schedule = Schedule::build(&geometry, &path, &options)?;
-    let closed_loop = if args.no_closed_loop {
+    let closed_loop = if !closed_loop {
         ClosedLoop::Skip("--no-closed-loop".into())
     } else if !has_strings {
         ClosedLoop::Skip(
@@ -158,10 +180,24 @@ pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
         ClosedLoop::Run
     };
     let report = ScheduleReport::build(&robot, &schedule, &closed_loop)?;
+    Ok(Built {
+        schedule,
+        report,
+        servo: options.servo,
+    })
+}
+
+/// Runs the command.
+pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
+    let Built {
+        schedule,
+        report,
+        servo,
+    } = build(&args.source, &args.shape, !args.no_closed_loop)?;
     if let Some(path) = &args.plot {
         let svg = crate::plots::servos_svg(
             &schedule,
-            options.servo.speed_ceiling_units(),
+            servo.speed_ceiling_units(),
             "AX-12+ schedule: one cycle",
         )?;
         std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))?;

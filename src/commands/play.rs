@@ -1,0 +1,204 @@
+//! `polyroll play`: stream a schedule to the servos on a serial port, read back what they did,
+//! and stop safely.
+
+use super::schedule::{ScheduleShape, build};
+use super::servos::PortArgs;
+use super::source::ConfigSource;
+use anyhow::{Context, bail};
+use clap::Args;
+use polyroll_hardware::play::{LogRow, PlayOptions, Playlist, play};
+use polyroll_hardware::{parse_schedule_csv, protocol::bus_time_s};
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Arguments of `polyroll play`.
+#[derive(Debug, Args)]
+pub struct PlayArgs {
+    /// The serial port (required unless --dry-run).
+    #[arg(long, value_name = "DEV")]
+    pub port: Option<String>,
+    /// Baud rate, in bit/s.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub baud: u32,
+    /// Retries after a timeout or a bad checksum (0..=10).
+    #[arg(long, default_value_t = 2)]
+    pub retries: u32,
+    /// Allowance for the adapter's latency, in ms.
+    #[arg(long, value_name = "MS", default_value_t = 20.0)]
+    pub latency_ms: f64,
+    #[command(flatten)]
+    pub source: ConfigSource,
+    #[command(flatten)]
+    pub shape: ScheduleShape,
+    /// A schedule CSV (as `schedule --format csv` writes it) instead of a design.
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["config", "preset"])]
+    pub schedule: Option<std::path::PathBuf>,
+    /// Play even if the schedule is infeasible for the servos.
+    #[arg(long)]
+    pub allow_infeasible: bool,
+    /// Print the packets and their timing; open no port.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// Write the log (t, id, goal, present position, speed, load, voltage, temperature) as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    pub log: Option<std::path::PathBuf>,
+    /// Write goal vs present position per servo, and the tracking error, as SVG.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<std::path::PathBuf>,
+    /// Turn the torque off after a stop (default: the servos hold their position).
+    #[arg(long)]
+    pub torque_off: bool,
+}
+
+fn playlist(args: &PlayArgs) -> anyhow::Result<Playlist> {
+    if let Some(file) = &args.schedule {
+        let text =
+            std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+        let csv = parse_schedule_csv(&text).with_context(|| file.display().to_string())?;
+        let cycles = u32::try_from(args.shape.cycles)
+            .ok()
+            .filter(|c| (1..=100_000).contains(c))
+            .with_context(|| {
+                format!(
+                    "--cycles {} is out of range: allowed 1..=100000",
+                    args.shape.cycles
+                )
+            })?;
+        return Playlist::from_csv(&csv, cycles).map_err(anyhow::Error::msg);
+    }
+    let built = build(&args.source, &args.shape, false)?;
+    if !built.report.feasible && !args.allow_infeasible {
+        bail!(
+            "the schedule is infeasible for the servos (see `polyroll schedule` with the same \
+             options); give --allow-infeasible to play it anyway"
+        );
+    }
+    Ok(Playlist::from_schedule(&built.schedule))
+}
+
+/// Runs the command.
+pub fn run(args: &PlayArgs) -> anyhow::Result<ExitCode> {
+    let list = playlist(args)?;
+    if args.dry_run {
+        let packet_s = bus_time_s(list.packet(0).encoded_len(), f64::from(args.baud))?;
+        println!(
+            "dry run: {} steps of {:.4} s to servos {:?}; each SYNC_WRITE {} bytes, {:.3} ms on the bus",
+            list.steps.len(),
+            list.step_s,
+            list.servo_ids.iter().map(|i| i.get()).collect::<Vec<_>>(),
+            list.packet(0).encoded_len(),
+            packet_s * 1e3
+        );
+        for k in 0..list.steps.len() {
+            let hex: Vec<String> = list
+                .packet(k)
+                .encode()
+                .iter()
+                .map(|b| format!("{b:02X}"))
+                .collect();
+            println!("t={:.6} {}", k as f64 * list.step_s, hex.join(" "));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let port = args
+        .port
+        .clone()
+        .context("--port DEV is required (or --dry-run)")?;
+    let mut log_writer = match &args.log {
+        Some(path) => {
+            let mut w = csv::Writer::from_path(path)
+                .with_context(|| format!("writing {}", path.display()))?;
+            w.write_record([
+                "t_s",
+                "id",
+                "goal",
+                "present_position",
+                "present_speed",
+                "present_load",
+                "voltage_v",
+                "temperature_c",
+                "read_t_s",
+            ])?;
+            Some(w)
+        }
+        None => None,
+    };
+    let mut bus = PortArgs {
+        port,
+        baud: args.baud,
+        retries: args.retries,
+        latency_ms: args.latency_ms,
+    }
+    .open()?;
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    let mut rows: Vec<LogRow> = Vec::new();
+    let mut write_error = None;
+    let report = play(
+        &mut bus,
+        &list,
+        &PlayOptions {
+            torque_off_at_stop: args.torque_off,
+            ..PlayOptions::default()
+        },
+        &stop,
+        &mut |row| {
+            if let Some(w) = &mut log_writer
+                && let Err(e) = w.write_record([
+                    format!("{:.6}", row.t_s),
+                    row.id.to_string(),
+                    row.goal.to_string(),
+                    row.present_position.to_string(),
+                    row.present_speed.to_string(),
+                    row.present_load.to_string(),
+                    format!("{:.1}", row.voltage_v),
+                    row.temperature_c.to_string(),
+                    format!("{:.6}", row.read_t_s),
+                ])
+            {
+                write_error.get_or_insert(e.to_string());
+            }
+            rows.push(row.clone());
+        },
+    )
+    .map_err(anyhow::Error::msg)?;
+    if let Some(w) = &mut log_writer {
+        w.flush()?;
+    }
+    if let Some(e) = write_error {
+        bail!("writing the log: {e}");
+    }
+    if let Some(path) = &args.plot {
+        std::fs::write(path, crate::plots::play_svg(&rows)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    let b = report.bus;
+    println!(
+        "{} steps streamed, {} deadline misses (largest lateness {:.2} ms), {} reads; bus: {} \
+         packets, {} retries, {} timeouts, {} bad replies",
+        report.steps,
+        report.deadline_misses,
+        report.max_lateness_s * 1e3,
+        report.reads,
+        b.sent,
+        b.retries,
+        b.timeouts,
+        b.bad_replies
+    );
+    if let Some(reason) = report.stopped {
+        bail!(
+            "stopped after {} steps: {reason}; the servos were left {}",
+            report.steps,
+            if args.torque_off {
+                "with torque off"
+            } else {
+                "holding their positions"
+            }
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
