@@ -302,3 +302,38 @@ fn bad_options_exit_2_with_one_line() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn ctrl_c_stops_the_play_safely() {
+    let emu = Emulated::start("1..12", "", None);
+    let child = Command::new(env!("CARGO_BIN_EXE_polyroll"))
+        .args([
+            "play",
+            "--port",
+            &emu.path,
+            "--allow-infeasible",
+            "--preset",
+            "prototype-icosahedron",
+            "--cycles",
+            "200",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Into the streaming (the approach takes a few seconds), then SIGINT.
+    std::thread::sleep(std::time::Duration::from_secs(6));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("interrupted") && err.contains("holding their positions"),
+        "{err}"
+    );
+    emu.finish();
+}
