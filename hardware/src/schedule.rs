@@ -44,6 +44,13 @@ pub enum SpeedCommand {
     NoSpeedControl,
 }
 
+/// Largest steps per cycle K.
+pub const MAX_STEPS_PER_CYCLE: usize = 10_000;
+/// Largest number of cycles C.
+pub const MAX_CYCLES: usize = 100_000;
+/// Largest K x C: the steps a schedule holds.
+pub const MAX_TOTAL_STEPS: usize = 100_000;
+
 /// How to sample the drive and command the servos.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScheduleOptions {
@@ -288,22 +295,34 @@ fn validate_options(
     geometry: &StringGeometry,
     options: &ScheduleOptions,
 ) -> Result<(), HardwareError> {
-    if options.steps_per_cycle < 2 {
+    // Real upper bounds, checked before anything is allocated: a schedule of MAX_TOTAL_STEPS
+    // steps of 12 servos holds about 30 MB.
+    if !(2..=MAX_STEPS_PER_CYCLE).contains(&options.steps_per_cycle) {
         return Err(HardwareError::out_of_range(
             "steps_per_cycle",
             options.steps_per_cycle as f64,
             2.0,
-            f64::from(u32::MAX),
+            MAX_STEPS_PER_CYCLE as f64,
             "steps",
         ));
     }
-    if options.cycles < 1 {
+    if !(1..=MAX_CYCLES).contains(&options.cycles) {
         return Err(HardwareError::out_of_range(
             "cycles",
-            0.0,
+            options.cycles as f64,
             1.0,
-            f64::from(u32::MAX),
+            MAX_CYCLES as f64,
             "cycles",
+        ));
+    }
+    let total = options.steps_per_cycle * options.cycles;
+    if total > MAX_TOTAL_STEPS {
+        return Err(HardwareError::out_of_range(
+            "steps_per_cycle x cycles",
+            total as f64,
+            2.0,
+            MAX_TOTAL_STEPS as f64,
+            "steps",
         ));
     }
     let ids = &options.servo_ids;
