@@ -25,6 +25,21 @@ pub enum ModelError {
     /// The engine rejected the scene.
     #[error("engine: {0}")]
     Engine(#[from] polyroll_engine::BuildError),
+    /// A rollout stopped by its wall-clock budget.
+    #[error(
+        "stopped by the wall-clock budget of {budget_s} s: {simulated_s:.3} of {duration_s} s \
+         simulated (the whole run would take about {estimate_s:.1} s)"
+    )]
+    WallBudget {
+        /// The budget, in s.
+        budget_s: f64,
+        /// Simulated time reached, in s.
+        simulated_s: f64,
+        /// Duration asked for, in s.
+        duration_s: f64,
+        /// Wall time the whole run would take at the rate so far, in s.
+        estimate_s: f64,
+    },
     /// The engine failed during a rollout.
     #[error("rollout: {0}")]
     Step(#[from] polyroll_engine::StepError),

@@ -81,6 +81,11 @@ pub fn resolve_drive(
     (centre, ellipse)
 }
 
+/// Smallest moving-mass to frame-mass ratio a robot may have.
+pub const MIN_MASS_RATIO: f64 = 1e-3;
+/// Largest moving-mass to frame-mass ratio a robot may have.
+pub const MAX_MASS_RATIO: f64 = 1e3;
+
 impl Robot {
     /// Builds the robot from a validated configuration.
     pub fn build(config: &Config) -> Result<Self, ModelError> {
@@ -99,6 +104,22 @@ impl Robot {
                 report_frame_mass(n, f.edge_length)
             }
         };
+        if let Some(m) = &config.mass {
+            // The moving mass and the frame meet in the contact solve through the springs: far
+            // apart, its Delassus matrix is too ill-conditioned for the exact solvers and every
+            // step falls to clarabel (about 0.1 s a step at 1e9), so such designs are refused.
+            let ratio = m.mass / frame_mass;
+            if !(MIN_MASS_RATIO..=MAX_MASS_RATIO).contains(&ratio) {
+                return Err(ModelError::range(
+                    "mass.mass / frame mass",
+                    format!("{ratio:.3e} ({} kg / {frame_mass} kg)", m.mass),
+                    format!(
+                        "[{MIN_MASS_RATIO}, {MAX_MASS_RATIO}] (beyond it the contact solve is \
+                         ill-conditioned and a rollout would take hours)"
+                    ),
+                ));
+            }
+        }
         let inertia = match &f.inertia {
             InertiaValue::Principal(p) => FrameInertia::Principal(*p),
             InertiaValue::Model(s) if s == "shell" => FrameInertia::Shell,

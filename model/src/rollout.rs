@@ -133,6 +133,26 @@ pub fn run_with(
     duration: f64,
     record: bool,
 ) -> Result<Rollout, ModelError> {
+    run_watched(robot, dt, duration, record, &mut Watch::default())
+}
+
+/// A wall-clock budget and a progress callback for a long rollout.
+#[derive(Default)]
+pub struct Watch<'a> {
+    /// Stop with [`ModelError::WallBudget`] once this many wall seconds have passed.
+    pub max_wall_s: Option<f64>,
+    /// Called about every 0.1 s of wall time with (fraction simulated, wall s so far).
+    pub progress: Option<&'a mut dyn FnMut(f64, f64)>,
+}
+
+/// [`run_with`] under a [`Watch`]: the wall clock is read every 256 steps.
+pub fn run_watched(
+    robot: &Robot,
+    dt: f64,
+    duration: f64,
+    record: bool,
+    watch: &mut Watch<'_>,
+) -> Result<Rollout, ModelError> {
     let mut world = World::new(robot.model.clone(), robot.state.clone())?;
     let steps = (duration / dt).round() as u64;
     let mut metrics = Metrics::new(robot, world.state());
@@ -140,7 +160,28 @@ pub fn run_with(
     let mut trajectory = Vec::new();
     let mut ledger = LedgerAccount::new(robot, &world);
     let start = std::time::Instant::now();
+    let mut last_report = 0.0;
     for k in 0..steps {
+        if k % 256 == 255 {
+            let wall = start.elapsed().as_secs_f64();
+            let done = (k + 1) as f64 / steps as f64;
+            if let Some(budget) = watch.max_wall_s
+                && wall > budget
+            {
+                return Err(ModelError::WallBudget {
+                    budget_s: budget,
+                    simulated_s: (k + 1) as f64 * dt,
+                    duration_s: duration,
+                    estimate_s: wall / done,
+                });
+            }
+            if let Some(p) = watch.progress.as_mut()
+                && wall - last_report >= 0.1
+            {
+                last_report = wall;
+                p(done, wall);
+            }
+        }
         let stats = *world.step(dt)?;
         metrics.record(robot, world.state(), dt, &stats);
         ledger.record(&stats);

@@ -23,6 +23,9 @@ pub struct SimulateArgs {
     /// Write trajectory.csv, trajectory.svg and summary.json to this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<std::path::PathBuf>,
+    /// Stop with an error once the rollout has taken this many wall-clock seconds.
+    #[arg(long, value_name = "S")]
+    pub max_wall_seconds: Option<f64>,
     /// Write a self-contained 3D replay (one HTML file; open it in a browser) to this file.
     #[arg(long, value_name = "FILE.html")]
     pub replay: Option<std::path::PathBuf>,
@@ -37,6 +40,11 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     if let Some(d) = args.duration {
         source.overrides.push(format!("sim.duration={d}"));
     }
+    if let Some(w) = args.max_wall_seconds
+        && !(w > 0.0 && w <= 1e6)
+    {
+        anyhow::bail!("--max-wall-seconds {w} is out of range: allowed (0, 1000000]");
+    }
     let config = source.load()?;
     let robot = Robot::build(&config)?;
     tracing::info!(
@@ -44,7 +52,39 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
         duration = config.sim.duration,
         "rollout starts"
     );
-    let result = rollout::run(&robot, args.out.is_some() || args.replay.is_some())?;
+    // A progress bar on a terminal once the run looks longer than a few seconds.
+    let bar = std::io::IsTerminal::is_terminal(&std::io::stderr()).then(|| {
+        let b = indicatif::ProgressBar::hidden();
+        b.set_length(1000);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:30} {percent:>3}% simulated, eta {eta}")
+                .expect("valid template"),
+        );
+        b
+    });
+    let mut on_progress = |done: f64, wall: f64| {
+        if let Some(b) = &bar {
+            if b.is_hidden() && wall / done.max(1e-9) > 3.0 {
+                b.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            }
+            b.set_position((done * 1000.0) as u64);
+        }
+    };
+    let mut watch = rollout::Watch {
+        max_wall_s: args.max_wall_seconds,
+        progress: Some(&mut on_progress),
+    };
+    let result = rollout::run_watched(
+        &robot,
+        config.sim.dt,
+        config.sim.duration,
+        args.out.is_some() || args.replay.is_some(),
+        &mut watch,
+    );
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let result = result?;
     tracing::info!(
         wall_s = result.summary.wall_time_s,
         steps = result.summary.steps,
