@@ -417,6 +417,28 @@ impl CmaesState {
         if self.axis_lengths.iter().any(|&v| v <= 0.0) {
             return bad("an axis length is not positive".into());
         }
+        if self.sigma > MAX_SIGMA {
+            return bad(format!(
+                "sigma {:e} is above {MAX_SIGMA} (the box is 1 wide)",
+                self.sigma
+            ));
+        }
+        // C must be the symmetric positive-definite B D^2 B^T of its own eigen-decomposition.
+        let (c, b, dl) = (&self.covariance, &self.eigenvectors, &self.axis_lengths);
+        let scale = c.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+        for i in 0..d {
+            for j in 0..d {
+                let rebuilt: f64 = (0..d).map(|k| b[i * d + k] * dl[k] * dl[k] * b[j * d + k]).sum();
+                if (c[i * d + j] - c[j * d + i]).abs() > 1e-9 * scale
+                    || (rebuilt - c[i * d + j]).abs() > 1e-6 * scale
+                {
+                    return bad(format!(
+                        "the covariance is not the positive-definite B D^2 B^T of its \
+                         eigen-decomposition (entry {i}, {j})"
+                    ));
+                }
+            }
+        }
         let expected = (0..self.restarts).fold(params.lambda(d), |l, _| l.saturating_mul(2));
         if expected != self.lambda || self.restarts > params.max_restarts {
             return bad(format!(
@@ -435,6 +457,9 @@ impl CmaesState {
             .map_err(|e| OptimizeError::Checkpoint(e.to_string()))
     }
 }
+
+/// The largest step size a checkpoint may hold, in gene units.
+const MAX_SIGMA: f64 = 1e3;
 
 /// Eigenvectors (row-major, column j = vector j) and eigenvalues (ascending) of the symmetric
 /// `matrix`, computed sequentially so the result cannot depend on a thread count.
