@@ -77,6 +77,11 @@ fn two_rounds_write_their_records_and_resume_to_the_same_third() {
         serde_json::from_str(&std::fs::read_to_string(&cp_path).unwrap()).unwrap();
     cp["settings"]["budget"]["max_generations"] = 3.into();
     std::fs::write(&cp_path, cp.to_string()).unwrap();
+    let key_path = dir.join("run.json");
+    let mut key: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&key_path).unwrap()).unwrap();
+    key["generations"] = 3.into();
+    std::fs::write(&key_path, key.to_string()).unwrap();
     let (code, resumed, err) = run(&d, "3", &["--resume"]);
     assert_eq!(code, 0, "{err}");
     let whole = scratch("whole");

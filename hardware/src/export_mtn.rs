@@ -48,7 +48,10 @@ pub fn mtn_timing(schedule: &Schedule) -> Result<MtnTiming, HardwareError> {
 /// The schedule as a motion of looping pages named `"{name}_{k}"`; servo IDs must be 0..=25.
 pub fn schedule_to_motion(schedule: &Schedule, name: &str) -> Result<Motion, HardwareError> {
     let timing = mtn_timing(schedule)?;
-    let pages = schedule.steps().len().div_ceil(crate::mtn::MAX_STEPS_PER_PAGE);
+    let pages = schedule
+        .steps()
+        .len()
+        .div_ceil(crate::mtn::MAX_STEPS_PER_PAGE);
     if pages > crate::mtn::MAX_PAGES {
         return Err(HardwareError::out_of_range(
             "mtn pages (steps_per_cycle x cycles / 7)",

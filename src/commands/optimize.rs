@@ -49,21 +49,22 @@ pub enum MethodName {
 /// Arguments of `polyroll optimize`.
 #[derive(Debug, Args)]
 pub struct OptimizeArgs {
-    /// The fitness to maximise.
-    #[arg(long, value_enum, default_value = "sim")]
-    pub objective: ObjectiveKind,
-    /// The optimizer.
-    #[arg(long, value_enum, default_value = "cmaes")]
-    pub method: MethodName,
+    /// The fitness to maximise [default: sim].
+    #[arg(long, value_enum)]
+    pub objective: Option<ObjectiveKind>,
+    /// The optimizer [default: cmaes].
+    #[arg(long, value_enum)]
+    pub method: Option<MethodName>,
     #[command(flatten)]
     pub source: ConfigSource,
     /// Genes for `sim` / `robust`: `path=lo:hi,...` over config fields (units of the field), e.g.
     /// `drive.omega=6:15,drive.r1=0:0.16`. Default: the drive and the damping.
     #[arg(long, value_name = "PATH=LO:HI,...")]
     pub genes: Option<String>,
-    /// Seed of the run: the same seed gives the same result on any number of threads.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    /// Seed of the run: the same seed gives the same result on any number of threads
+    /// [default: 1].
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Generations to run (for grid4: rounds; default 3 rounds for grid4, 30 generations
     /// otherwise).
     #[arg(long, visible_alias = "rounds")]
@@ -80,7 +81,8 @@ pub struct OptimizeArgs {
     /// Output folder: history.csv, individuals.csv, best.toml, checkpoint.json, history.svg.
     #[arg(long, value_name = "DIR")]
     pub out: std::path::PathBuf,
-    /// Continue the run in DIR from its checkpoint.json.
+    /// Continue the run in DIR from its checkpoint.json, with the settings recorded in its
+    /// run.json (any setting given again must be the same).
     #[arg(long)]
     pub resume: bool,
     /// Print the result as one JSON object.
@@ -89,6 +91,175 @@ pub struct OptimizeArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+}
+
+impl OptimizeArgs {
+    fn objective_kind(&self) -> ObjectiveKind {
+        self.objective.unwrap_or(ObjectiveKind::Sim)
+    }
+    fn method_name(&self) -> MethodName {
+        self.method.unwrap_or(MethodName::Cmaes)
+    }
+    fn seed_value(&self) -> u64 {
+        self.seed.unwrap_or(1)
+    }
+}
+
+/// The settings of a run, recorded in `run.json` beside its checkpoint: `--resume` takes them
+/// from there and refuses any that is given again with another value.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+struct RunKey {
+    objective: String,
+    method: String,
+    seed: u64,
+    generations: Option<u64>,
+    budget: Option<u64>,
+    population: Option<usize>,
+    genes: Option<String>,
+    preset: Option<String>,
+    config: Option<String>,
+    overrides: Vec<String>,
+    /// FNV-1a hash of the loaded design's TOML (none for the analytic objective).
+    design: Option<String>,
+}
+
+fn value_name<T: ValueEnum>(v: &T) -> String {
+    v.to_possible_value()
+        .map(|p| p.get_name().to_string())
+        .unwrap_or_default()
+}
+
+/// FNV-1a 64 of `text`, as 16 hex digits.
+fn fnv1a(text: &str) -> String {
+    let h = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    format!("{h:016x}")
+}
+
+fn run_key(args: &OptimizeArgs) -> anyhow::Result<RunKey> {
+    let design = if args.objective_kind() == ObjectiveKind::Analytic {
+        None
+    } else {
+        Some(fnv1a(&args.source.load()?.to_toml()))
+    };
+    Ok(RunKey {
+        objective: value_name(&args.objective_kind()),
+        method: value_name(&args.method_name()),
+        seed: args.seed_value(),
+        generations: args.generations,
+        budget: args.budget,
+        population: args.population,
+        genes: args.genes.clone(),
+        preset: args.source.preset.clone(),
+        config: args.source.config.as_ref().map(|p| p.display().to_string()),
+        overrides: args.source.overrides.clone(),
+        design,
+    })
+}
+
+/// For `--resume`: the arguments with the recorded settings filled in; a setting given with
+/// another value than the run's is an error naming it.
+fn resolve(args: &OptimizeArgs) -> anyhow::Result<OptimizeArgs> {
+    let mut a = OptimizeArgs {
+        objective: args.objective,
+        method: args.method,
+        source: args.source.clone(),
+        genes: args.genes.clone(),
+        seed: args.seed,
+        generations: args.generations,
+        population: args.population,
+        budget: args.budget,
+        threads: args.threads,
+        out: args.out.clone(),
+        resume: args.resume,
+        json: args.json,
+        quiet: args.quiet,
+    };
+    if !args.resume {
+        return Ok(a);
+    }
+    let path = args.out.join("run.json");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("--resume: reading {}", path.display()))?;
+    let key: RunKey = serde_json::from_str(&text)
+        .with_context(|| format!("--resume: {} is corrupt", path.display()))?;
+    let differs = |flag: &str, given: String, recorded: String| {
+        anyhow::anyhow!(
+            "--resume: {flag} {given} differs from the run's {recorded} (recorded in {}); give \
+             the same value or none",
+            path.display()
+        )
+    };
+    macro_rules! same {
+        ($given:expr, $recorded:expr, $flag:expr) => {
+            if let Some(g) = $given {
+                if Some(&g) != $recorded.as_ref() {
+                    let recorded = $recorded
+                        .as_ref()
+                        .map_or("(none)".to_string(), |r| r.to_string());
+                    return Err(differs($flag, g.to_string(), recorded));
+                }
+            }
+        };
+    }
+    if let Some(o) = args.objective
+        && value_name(&o) != key.objective
+    {
+        return Err(differs(
+            "--objective",
+            value_name(&o),
+            key.objective.clone(),
+        ));
+    }
+    if let Some(m) = args.method
+        && value_name(&m) != key.method
+    {
+        return Err(differs("--method", value_name(&m), key.method.clone()));
+    }
+    if let Some(s) = args.seed
+        && s != key.seed
+    {
+        return Err(differs("--seed", s.to_string(), key.seed.to_string()));
+    }
+    same!(args.generations, key.generations, "--generations");
+    same!(args.budget, key.budget, "--budget");
+    same!(args.population, key.population, "--population");
+    same!(args.genes.clone(), key.genes, "--genes");
+    same!(args.source.preset.clone(), key.preset, "--preset");
+    same!(
+        args.source.config.as_ref().map(|p| p.display().to_string()),
+        key.config,
+        "--config"
+    );
+    if !args.source.overrides.is_empty() && args.source.overrides != key.overrides {
+        return Err(differs(
+            "--set",
+            args.source.overrides.join(" "),
+            key.overrides.join(" "),
+        ));
+    }
+    a.objective = ObjectiveKind::from_str(&key.objective, true).ok();
+    a.method = MethodName::from_str(&key.method, true).ok();
+    a.seed = Some(key.seed);
+    a.generations = key.generations;
+    a.budget = key.budget;
+    a.population = key.population;
+    a.genes = key.genes.clone();
+    a.source.preset = key.preset.clone();
+    a.source.config = key.config.as_ref().map(std::path::PathBuf::from);
+    a.source.overrides = key.overrides.clone();
+    let now = run_key(&a)?;
+    if now.design != key.design {
+        bail!(
+            "--resume: the design differs from the run's (its configuration changed since the \
+             run started: hash {} vs {} in {})",
+            now.design.unwrap_or_default(),
+            key.design.unwrap_or_default(),
+            path.display()
+        );
+    }
+    Ok(a)
 }
 
 /// The objective with what it needs to write the best design back as a config.
@@ -153,7 +324,7 @@ impl Problem {
 }
 
 fn build_problem(args: &OptimizeArgs) -> anyhow::Result<Problem> {
-    if args.objective == ObjectiveKind::Analytic {
+    if args.objective_kind() == ObjectiveKind::Analytic {
         if args.genes.is_some() {
             bail!("--genes applies to the sim and robust objectives (analytic has find_vars' 12)");
         }
@@ -164,7 +335,7 @@ fn build_problem(args: &OptimizeArgs) -> anyhow::Result<Problem> {
         Some(text) => parse_genes(text).map_err(anyhow::Error::msg)?,
         None => default_sim_genes(),
     };
-    let score = match args.objective {
+    let score = match args.objective_kind() {
         ObjectiveKind::Robust => SimScore::Robust(base.robust.clone().unwrap_or_default()),
         _ => SimScore::Nominal,
     };
@@ -175,7 +346,7 @@ fn build_problem(args: &OptimizeArgs) -> anyhow::Result<Problem> {
 
 fn method(args: &OptimizeArgs, dimension: usize) -> Method {
     let p = args.population;
-    match args.method {
+    match args.method_name() {
         MethodName::Ga => {
             let mut m = GaParams::default();
             if let Some(p) = p {
@@ -208,7 +379,7 @@ fn method(args: &OptimizeArgs, dimension: usize) -> Method {
 /// grid4's cost up front: 4^d evaluations a round, refused when the rounds asked for cannot fit
 /// the evaluation budget (one line with the counts), so that nothing runs for hours by surprise.
 fn check_grid4_budget(args: &OptimizeArgs, dimension: usize) -> anyhow::Result<()> {
-    if args.method != MethodName::Grid4 {
+    if args.method_name() != MethodName::Grid4 {
         return Ok(());
     }
     if dimension > GRID4_MAX_GENES {
@@ -241,11 +412,14 @@ fn check_grid4_budget(args: &OptimizeArgs, dimension: usize) -> anyhow::Result<(
 const GRID4_DEFAULT_ROUNDS: u64 = 3;
 
 /// Runs the command.
-pub fn run(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
+pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
+    if given.threads == Some(0) {
+        bail!("--threads = 0 is out of range: allowed [1, 1024]");
+    }
+    let resolved = resolve(given)?;
+    let args = &resolved;
     let problem = build_problem(args)?;
     let objective = problem.objective();
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))?;
     let checkpoint_path = args.out.join("checkpoint.json");
     check_grid4_budget(args, objective.dimension())?;
     let mut optimizer = if args.resume {
@@ -257,19 +431,24 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
             (Some(g), Some(e)) => Budget::generations(g).with_evaluations(e),
             (Some(g), None) => Budget::generations(g),
             (None, Some(e)) => Budget::evaluations(e),
-            (None, None) if args.method == MethodName::Grid4 => {
+            (None, None) if args.method_name() == MethodName::Grid4 => {
                 Budget::generations(GRID4_DEFAULT_ROUNDS)
             }
             (None, None) => Budget::generations(30),
         };
-        let settings = RunSettings::new(args.seed, budget).recording_individuals();
+        let settings = RunSettings::new(args.seed_value(), budget).recording_individuals();
         Optimizer::new(objective, method(args, objective.dimension()), settings)?
     };
+    // Everything is checked: only now is anything written.
+    if !args.resume {
+        std::fs::create_dir_all(&args.out)
+            .with_context(|| format!("creating {}", args.out.display()))?;
+        let key_path = args.out.join("run.json");
+        std::fs::write(&key_path, serde_json::to_string_pretty(&run_key(args)?)?)
+            .with_context(|| format!("writing {}", key_path.display()))?;
+    }
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {
-        if t == 0 {
-            bail!("--threads = 0 is out of range: allowed [1, 1024]");
-        }
         pool = pool.num_threads(t);
     }
     let pool = pool.build().context("starting the worker threads")?;
@@ -320,7 +499,20 @@ pub fn run(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
         b.finish_and_clear();
     }
     let result = optimizer.result().context("no generation ran")?;
-    write_outputs(&args.out, &problem, &result)?;
+    let all_failed = result.evaluations > 0 && result.failures.total >= result.evaluations;
+    write_outputs(&args.out, &problem, &result, !all_failed)?;
+    if all_failed {
+        eprintln!(
+            "error: every one of the {} evaluations failed (first: {}); no best.toml written",
+            result.evaluations,
+            result
+                .failures
+                .first_message
+                .as_deref()
+                .unwrap_or("unknown")
+        );
+        return Ok(ExitCode::from(1));
+    }
     let params = problem.params(&result.best_genes);
     if args.json {
         let out = serde_json::json!({
@@ -350,6 +542,7 @@ fn write_outputs(
     dir: &Path,
     problem: &Problem,
     result: &polyroll_optimize::RunResult,
+    with_best: bool,
 ) -> anyhow::Result<()> {
     let mut h = String::from("generation,method,best,mean,stdev,evaluations,failures,wall_s\n");
     for r in &result.history {
@@ -383,10 +576,12 @@ fn write_outputs(
         ));
     }
     std::fs::write(dir.join("individuals.csv"), ind)?;
-    std::fs::write(
-        dir.join("best.toml"),
-        problem.best_toml(&result.best_genes)?,
-    )?;
+    if with_best {
+        std::fs::write(
+            dir.join("best.toml"),
+            problem.best_toml(&result.best_genes)?,
+        )?;
+    }
     let svg = crate::plots::history_svg(&result.history)?;
     std::fs::write(dir.join("history.svg"), svg)?;
     Ok(())

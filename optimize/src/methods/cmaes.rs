@@ -425,10 +425,15 @@ impl CmaesState {
         }
         // C must be the symmetric positive-definite B D^2 B^T of its own eigen-decomposition.
         let (c, b, dl) = (&self.covariance, &self.eigenvectors, &self.axis_lengths);
-        let scale = c.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(f64::MIN_POSITIVE);
+        let scale = c
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+            .max(f64::MIN_POSITIVE);
         for i in 0..d {
             for j in 0..d {
-                let rebuilt: f64 = (0..d).map(|k| b[i * d + k] * dl[k] * dl[k] * b[j * d + k]).sum();
+                let rebuilt: f64 = (0..d)
+                    .map(|k| b[i * d + k] * dl[k] * dl[k] * b[j * d + k])
+                    .sum();
                 if (c[i * d + j] - c[j * d + i]).abs() > 1e-9 * scale
                     || (rebuilt - c[i * d + j]).abs() > 1e-6 * scale
                 {

@@ -1,0 +1,206 @@
+//! `polyroll optimize --resume` takes the run's settings from its run.json and refuses any given
+//! again with another value, and a corrupt checkpoint; a run in which every evaluation failed
+//! exits 1 without best.toml; bad input writes nothing.
+
+use std::process::Command;
+
+fn polyroll(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_polyroll"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("polyroll-cli-resume-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn resume_refuses_changed_settings_and_corrupt_checkpoints() {
+    let dir = scratch("analytic");
+    let d = dir.to_string_lossy().into_owned();
+    let base = [
+        "optimize",
+        "--objective",
+        "analytic",
+        "--method",
+        "ga",
+        "--generations",
+        "3",
+        "--population",
+        "20",
+        "--seed",
+        "3",
+        "--quiet",
+        "--out",
+    ];
+    let mut args = base.to_vec();
+    args.push(&d);
+    let (code, _, err) = polyroll(&args);
+    assert_eq!(code, 0, "{err}");
+    for (extra, needle) in [
+        (vec!["--seed", "4"], "--seed 4 differs from the run's 3"),
+        (
+            vec!["--method", "cmaes"],
+            "--method cmaes differs from the run's ga",
+        ),
+        (
+            vec!["--generations", "5"],
+            "--generations 5 differs from the run's 3",
+        ),
+        (
+            vec!["--population", "10"],
+            "--population 10 differs from the run's 20",
+        ),
+        (
+            vec!["--objective", "sim"],
+            "--objective sim differs from the run's analytic",
+        ),
+    ] {
+        let mut a = vec!["optimize", "--resume", "--quiet", "--out", &d];
+        a.extend(extra.iter());
+        let (code, _, err) = polyroll(&a);
+        assert_eq!(code, 2, "{extra:?}: {err}");
+        assert!(err.contains(needle), "{extra:?}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+    // The same settings, or none, resume.
+    let (code, _, err) = polyroll(&[
+        "optimize", "--resume", "--quiet", "--seed", "3", "--out", &d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // A checkpoint whose genomes have the wrong length is corrupt.
+    let cp = dir.join("checkpoint.json");
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&cp).unwrap()).unwrap();
+    json["dimension"] = 11.into();
+    std::fs::write(&cp, json.to_string()).unwrap();
+    let (code, _, err) = polyroll(&["optimize", "--resume", "--quiet", "--out", &d]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("checkpoint") || err.contains("dimension"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn resume_refuses_another_design() {
+    let dir = scratch("sim");
+    let d = dir.to_string_lossy().into_owned();
+    let (code, _, err) = polyroll(&[
+        "optimize",
+        "--objective",
+        "sim",
+        "--method",
+        "nelder-mead",
+        "--preset",
+        "octagon-rolling",
+        "--set",
+        "sim.duration=0.5",
+        "--genes",
+        "drive.omega=8:10",
+        "--budget",
+        "6",
+        "--quiet",
+        "--out",
+        &d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = polyroll(&[
+        "optimize",
+        "--resume",
+        "--set",
+        "ground.friction=0.9",
+        "--quiet",
+        "--out",
+        &d,
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--set ground.friction=0.9 differs"), "{err}");
+    let (code, _, err) = polyroll(&["optimize", "--resume", "--quiet", "--out", &d]);
+    assert_eq!(code, 0, "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_run_where_every_evaluation_fails_exits_1_without_best_toml() {
+    let dir = scratch("failing");
+    let d = dir.to_string_lossy().into_owned();
+    // Every frame mass in 2000-3000 kg is outside the field's range: every rollout fails.
+    let (code, _, err) = polyroll(&[
+        "optimize",
+        "--objective",
+        "sim",
+        "--method",
+        "cmaes",
+        "--preset",
+        "octagon-rolling",
+        "--genes",
+        "frame.mass=2000:3000",
+        "--generations",
+        "2",
+        "--quiet",
+        "--out",
+        &d,
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("every one of the") && err.contains("frame.mass"),
+        "{err}"
+    );
+    assert!(!dir.join("best.toml").exists());
+    assert!(dir.join("history.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bad_input_creates_no_output_folder() {
+    for args in [
+        vec![
+            "optimize",
+            "--objective",
+            "analytic",
+            "--genes",
+            "drive.omega=1:2",
+        ],
+        vec!["optimize", "--objective", "sim", "--preset", "nope"],
+        vec![
+            "optimize",
+            "--objective",
+            "sim",
+            "--preset",
+            "octagon-rolling",
+            "--genes",
+            "x=1:2",
+        ],
+        vec![
+            "optimize",
+            "--objective",
+            "analytic",
+            "--method",
+            "grid4",
+            "--population",
+            "4",
+        ],
+        vec!["optimize", "--objective", "analytic", "--threads", "0"],
+        vec!["optimize", "--resume"],
+    ] {
+        let dir = scratch("bad");
+        let d = dir.to_string_lossy().into_owned();
+        let mut a = args.clone();
+        a.extend(["--quiet", "--out", &d]);
+        let (code, out, err) = polyroll(&a);
+        assert_eq!(code, 2, "{args:?}: {out}{err}");
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(!dir.exists(), "{args:?} created {}", dir.display());
+    }
+}
