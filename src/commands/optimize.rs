@@ -408,6 +408,9 @@ fn check_grid4_budget(args: &OptimizeArgs, dimension: usize) -> anyhow::Result<(
     Ok(())
 }
 
+/// Wall seconds between checkpoint writes.
+const CHECKPOINT_EVERY_S: f64 = 2.0;
+
 /// Rounds of grid4 when neither --rounds nor --max-evaluations is given.
 const GRID4_DEFAULT_ROUNDS: u64 = 3;
 
@@ -461,6 +464,7 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
         b
     });
     let start = std::time::Instant::now();
+    let mut last_save = start;
     pool.install(|| -> anyhow::Result<()> {
         loop {
             // Within a long generation (a grid4 round) the bar moves by the share evaluated.
@@ -491,8 +495,14 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
                 evaluations = record.evaluations,
                 "generation"
             );
-            optimizer.checkpoint().save(&checkpoint_path)?;
+            // The checkpoint holds the whole run: write it at most every CHECKPOINT_EVERY_S of
+            // wall time (a killed run loses at most that much), and always at the end.
+            if last_save.elapsed().as_secs_f64() >= CHECKPOINT_EVERY_S {
+                optimizer.checkpoint().save(&checkpoint_path)?;
+                last_save = std::time::Instant::now();
+            }
         }
+        optimizer.checkpoint().save(&checkpoint_path)?;
         Ok(())
     })?;
     if let Some(b) = bar {
