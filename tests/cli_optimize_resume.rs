@@ -135,7 +135,7 @@ fn resume_refuses_another_design() {
 fn a_run_where_every_evaluation_fails_exits_1_without_best_toml() {
     let dir = scratch("failing");
     let d = dir.to_string_lossy().into_owned();
-    // Every frame mass in 2000-3000 kg is outside the field's range: every rollout fails.
+    // Every drive radius r1 in 0.5-0.6 m reaches beyond the frame: every robot fails to build.
     let (code, _, err) = polyroll(&[
         "optimize",
         "--objective",
@@ -145,7 +145,7 @@ fn a_run_where_every_evaluation_fails_exits_1_without_best_toml() {
         "--preset",
         "octagon-rolling",
         "--genes",
-        "frame.mass=2000:3000",
+        "drive.r1=0.5:0.6",
         "--generations",
         "2",
         "--quiet",
@@ -154,7 +154,7 @@ fn a_run_where_every_evaluation_fails_exits_1_without_best_toml() {
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("every one of the") && err.contains("frame.mass"),
+        err.contains("every one of the") && err.contains("drive.r1"),
         "{err}"
     );
     assert!(!dir.join("best.toml").exists());

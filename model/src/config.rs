@@ -377,6 +377,11 @@ pub fn from_toml_str(text: &str, overrides: &[String]) -> Result<Config, ModelEr
 /// Applies one `a.b.c=value` override; `value` is read as a TOML value (number, bool, array,
 /// quoted string) or, failing that, as a bare string.
 pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), ModelError> {
+    if assignment.contains(['\n', '\r']) {
+        return Err(ModelError::Config(format!(
+            "--set {assignment:?}: one key.path=value per --set (no line breaks)"
+        )));
+    }
     let (path, raw) = assignment.split_once('=').ok_or_else(|| {
         ModelError::Config(format!("--set {assignment:?}: expected key.path=value"))
     })?;
@@ -517,6 +522,17 @@ impl Config {
                     "m",
                 )?;
                 check_range("mass.strings.pretension", s.pretension, 0.0, 1e3, "N")?;
+            }
+            if m.suspension != "strings" && m.strings.is_some() {
+                return Err(ModelError::range(
+                    "mass.strings",
+                    "set",
+                    format!(
+                        "only with mass.suspension = \"strings\" (this design's is {:?}, which \
+                         would ignore it)",
+                        m.suspension
+                    ),
+                ));
             }
             if self.drive.is_none() {
                 return Err(ModelError::Config(

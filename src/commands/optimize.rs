@@ -6,7 +6,8 @@ use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use polyroll_model::Config;
 use polyroll_optimize::objectives::{
-    AnalyticObjective, ConfigGene, SimObjective, SimScore, default_sim_genes, parse_genes,
+    AnalyticObjective, ConfigGene, SimObjective, SimScore, check_genes, default_sim_genes,
+    parse_genes,
 };
 use polyroll_optimize::{
     Budget, Checkpoint, CmaesParams, FgaParams, GRID4_MAX_GENES, GaParams, Grid4Params,
@@ -335,6 +336,7 @@ fn build_problem(args: &OptimizeArgs) -> anyhow::Result<Problem> {
         Some(text) => parse_genes(text).map_err(anyhow::Error::msg)?,
         None => default_sim_genes(),
     };
+    check_genes(&base, &genes).map_err(anyhow::Error::msg)?;
     let score = match args.objective_kind() {
         ObjectiveKind::Robust => SimScore::Robust(base.robust.clone().unwrap_or_default()),
         _ => SimScore::Nominal,

@@ -47,6 +47,14 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     let config = source.load()?;
     let robot = Robot::build(&config)?;
+    if config.sim.sample_rate * config.sim.dt > 1.0 + 1e-9 {
+        eprintln!(
+            "warning: sim.sample_rate = {} Hz is above 1 / sim.dt = {} Hz: the trajectory is \
+             sampled every step instead",
+            config.sim.sample_rate,
+            1.0 / config.sim.dt
+        );
+    }
     tracing::info!(
         dt = config.sim.dt,
         duration = config.sim.duration,

@@ -70,8 +70,36 @@ impl ConfigGene {
     }
 }
 
-/// Parses `path=lo:hi[,path=lo:hi...]`.
+/// Parses `path=lo:hi[,path=lo:hi...]`; a field given twice is an error.
 pub fn parse_genes(text: &str) -> Result<Vec<ConfigGene>, String> {
+    let genes = parse_gene_list(text)?;
+    for (i, g) in genes.iter().enumerate() {
+        if genes[..i].iter().any(|h| h.path == g.path) {
+            return Err(format!("--genes: {} is given twice", g.path));
+        }
+    }
+    Ok(genes)
+}
+
+/// Checks that both bounds of every gene are allowed values of its field in `base` (the
+/// configuration's own range check, so the message names the field and its range).
+pub fn check_genes(base: &Config, genes: &[ConfigGene]) -> Result<(), String> {
+    for g in genes {
+        for (which, v) in [("lo", g.lo), ("hi", g.hi)] {
+            let mut c = base.clone();
+            g.apply(&mut c, v)?;
+            c.validate().map_err(|e| {
+                format!(
+                    "--genes {}={}:{}: its {which} bound fails: {e}",
+                    g.path, g.lo, g.hi
+                )
+            })?;
+        }
+    }
+    Ok(())
+}
+
+fn parse_gene_list(text: &str) -> Result<Vec<ConfigGene>, String> {
     text.split(',')
         .filter(|s| !s.trim().is_empty())
         .map(|item| {

@@ -7,5 +7,5 @@ mod genes;
 mod sim;
 
 pub use analytic::AnalyticObjective;
-pub use genes::{ConfigGene, GENE_PATHS, default_sim_genes, parse_genes};
+pub use genes::{ConfigGene, GENE_PATHS, check_genes, default_sim_genes, parse_genes};
 pub use sim::{SimObjective, SimScore};
