@@ -32,6 +32,9 @@ pub struct AnalyzeArgs {
 
 /// Runs the command.
 pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
+    if let Some(dir) = &args.out {
+        super::output::check_dir("--out", dir)?;
+    }
     if let Some(genes) = &args.seed_genes {
         let genes: [f64; 12] = genes
             .as_slice()

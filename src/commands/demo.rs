@@ -22,6 +22,7 @@ pub struct DemoArgs {
 /// Runs the demo.
 pub fn run(args: &DemoArgs) -> anyhow::Result<ExitCode> {
     let out = &args.out;
+    super::output::check_dir("--out", out)?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let start = std::time::Instant::now();
     println!(

@@ -7,6 +7,7 @@ pub mod demo;
 mod demo_parts;
 pub mod geometry;
 pub mod optimize;
+pub mod output;
 pub mod play;
 pub mod presets;
 pub mod schedule;

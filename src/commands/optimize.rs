@@ -421,6 +421,9 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
     if given.threads == Some(0) {
         bail!("--threads = 0 is out of range: allowed [1, 1024]");
     }
+    if !given.resume {
+        super::output::check_dir("--out", &given.out)?;
+    }
     let resolved = resolve(given)?;
     let args = &resolved;
     let problem = build_problem(args)?;

@@ -79,6 +79,12 @@ fn playlist(args: &PlayArgs) -> anyhow::Result<Playlist> {
 
 /// Runs the command.
 pub fn run(args: &PlayArgs) -> anyhow::Result<ExitCode> {
+    if let Some(f) = &args.log {
+        super::output::check_file("--log", f)?;
+    }
+    if let Some(f) = &args.plot {
+        super::output::check_file("--plot", f)?;
+    }
     let list = playlist(args)?;
     if args.dry_run {
         let packet_s = bus_time_s(list.packet(0).encoded_len(), f64::from(args.baud))?;

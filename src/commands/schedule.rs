@@ -189,12 +189,24 @@ pub fn build(
 
 /// Runs the command.
 pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
+    if let Some(f) = &args.out {
+        super::output::check_file("--out", f)?;
+        if args.format == Format::Syncwrite {
+            let mut txt = f.clone().into_os_string();
+            txt.push(".txt");
+            super::output::check_file("--out (its hex dump)", std::path::Path::new(&txt))?;
+        }
+    }
+    if let Some(f) = &args.plot {
+        super::output::check_file("--plot", f)?;
+    }
     let Built {
         schedule,
         report,
         servo,
     } = build(&args.source, &args.shape, !args.no_closed_loop)?;
-    if let Some(path) = &args.plot {
+    let write = report.feasible || args.allow_infeasible;
+    if let Some(path) = args.plot.as_ref().filter(|_| write) {
         let svg = crate::plots::servos_svg(
             &schedule,
             servo.speed_ceiling_units(),
@@ -203,7 +215,6 @@ pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
         std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))?;
     }
 
-    let write = report.feasible || args.allow_infeasible;
     if write && (args.out.is_some() || !args.json) {
         export(args, &schedule)?;
     }

@@ -263,6 +263,9 @@ fn emulate(args: &EmulateArgs) -> anyhow::Result<ExitCode> {
         bail!("servos emulate: give --pty (the emulator serves on a pseudo-terminal)");
     }
     let ids: Vec<u8> = ids(&args.ids)?.into_iter().map(|i| i.get()).collect();
+    if let Some(f) = &args.record {
+        super::output::check_file("--record", f)?;
+    }
     let faults = Faults::parse(&args.fault).map_err(anyhow::Error::msg)?;
     if let Some(s) = args.for_seconds
         && !(s > 0.0 && s <= 86_400.0)

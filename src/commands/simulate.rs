@@ -33,6 +33,12 @@ pub struct SimulateArgs {
 
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
+    if let Some(dir) = &args.out {
+        super::output::check_dir("--out", dir)?;
+    }
+    if let Some(file) = &args.replay {
+        super::output::check_file("--replay", file)?;
+    }
     let mut source = args.source.clone();
     if let Some(dt) = args.dt {
         source.overrides.push(format!("sim.dt={dt}"));

@@ -184,6 +184,7 @@ pub fn check_metrics(metrics: &[String]) -> anyhow::Result<Vec<String>> {
 pub fn run(args: &SweepArgs) -> anyhow::Result<ExitCode> {
     let axes = sweep::parse_grid(&args.grid).map_err(anyhow::Error::msg)?;
     let metrics = check_metrics(&args.metrics)?;
+    super::output::check_dir("--out", &args.out)?;
     args.source.load()?;
     let outcome = run_grid(&args.source, &axes, args.threads, args.quiet)?;
     std::fs::create_dir_all(&args.out)

@@ -57,6 +57,9 @@ fn parse_step(text: &str) -> Result<f64, String> {
 
 /// Runs the command.
 pub fn run(args: &ValidateArgs) -> anyhow::Result<ExitCode> {
+    if let Some(dir) = &args.out {
+        super::output::check_dir("--out", dir)?;
+    }
     let level = if args.quick {
         Level::Quick
     } else {
