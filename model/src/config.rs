@@ -362,14 +362,35 @@ impl Default for SimConfig {
 /// Parses TOML text, applies `key.path=value` overrides, and validates the ranges that do not
 /// need the frame's geometry (those are checked when the robot is built).
 pub fn from_toml_str(text: &str, overrides: &[String]) -> Result<Config, ModelError> {
-    let mut table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| ModelError::Config(format!("TOML: {}", e.message())))?;
+    let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        // The line and its text: the key of a duplicate or a bad value is on it.
+        let at = e.span().map(|span| {
+            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
+            let content = text.lines().nth(line - 1).unwrap_or("").trim();
+            format!(" at line {line} (`{content}`)")
+        });
+        ModelError::Config(format!(
+            "TOML{}: {}",
+            at.unwrap_or_default(),
+            e.message().trim().replace('\n', " ")
+        ))
+    })?;
     for o in overrides {
         apply_override(&mut table, o)?;
     }
-    let config: Config = Config::deserialize(toml::Value::Table(table))
-        .map_err(|e| ModelError::Config(e.message().to_string()))?;
+    // The path of the field that fails to deserialise goes into the message.
+    let config: Config = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(
+        |e: serde_path_to_error::Error<toml::de::Error>| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            let message = inner.message().trim().replace('\n', " ");
+            if path.is_empty() || path == "." {
+                ModelError::Config(message)
+            } else {
+                ModelError::Config(format!("{path}: {message}"))
+            }
+        },
+    )?;
     config.validate()?;
     Ok(config)
 }

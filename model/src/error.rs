@@ -73,9 +73,21 @@ pub fn check_range(
     } else {
         Err(ModelError::range(
             field,
-            value,
-            format!("[{lo}, {hi}] {unit}").trim_end().to_string(),
+            short(value),
+            format!("[{}, {}] {unit}", short(lo), short(hi))
+                .trim_end()
+                .to_string(),
         ))
+    }
+}
+
+/// A number as a person writes it: `1e308`, not 309 digits; `1e-9`, not `0.000000001`.
+pub fn short(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-4..1e6).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
     }
 }
 
@@ -86,7 +98,7 @@ pub fn check_positive(field: &str, value: f64, unit: &str) -> Result<f64, ModelE
     } else {
         Err(ModelError::range(
             field,
-            value,
+            short(value),
             format!("(0, inf) {unit}").trim_end().to_string(),
         ))
     }

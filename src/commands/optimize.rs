@@ -430,6 +430,18 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
     let objective = problem.objective();
     let checkpoint_path = args.out.join("checkpoint.json");
     check_grid4_budget(args, objective.dimension())?;
+    if let Some(p) = args.population {
+        let m = args.method_name();
+        if matches!(m, MethodName::NelderMead | MethodName::Hybrid) {
+            bail!(
+                "--population does not apply to {} (it sets its own)",
+                value_name(&m)
+            );
+        }
+        if !(2..=100_000).contains(&p) {
+            bail!("--population {p} is out of range: allowed [2, 100000]");
+        }
+    }
     let mut optimizer = if args.resume {
         let cp = Checkpoint::load(&checkpoint_path)
             .with_context(|| format!("--resume: reading {}", checkpoint_path.display()))?;
