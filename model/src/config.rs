@@ -106,7 +106,11 @@ pub enum MassValue {
 
 /// An inertia model or explicit principal moments.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
+#[serde(
+    untagged,
+    expecting = "expected a model name (\"solid\" | \"shell\" | \"rods\") or the 3 principal moments \
+                 [Ixx, Iyy, Izz] in kg m^2"
+)]
 pub enum InertiaValue {
     /// "solid" | "shell" | "rods".
     Model(String),

@@ -96,10 +96,19 @@ pub struct ScheduleArgs {
 pub fn parse_ids(text: &str) -> anyhow::Result<Vec<ServoId>> {
     let raw: Vec<u8> = if let Some((lo, hi)) = text.split_once("..") {
         let hi = hi.strip_prefix('=').unwrap_or(hi);
-        let (lo, hi): (u8, u8) = (
-            lo.trim().parse().context("--ids: range start")?,
-            hi.trim().parse().context("--ids: range end")?,
-        );
+        let id = |v: &str, what: &str| -> anyhow::Result<u8> {
+            v.trim()
+                .parse::<u8>()
+                .ok()
+                .filter(|&i| i <= ServoId::MAX_SERVO_ID)
+                .with_context(|| {
+                    format!(
+                        "--ids {text}: range {what} {:?} is out of range: allowed 0..=253",
+                        v.trim()
+                    )
+                })
+        };
+        let (lo, hi) = (id(lo, "start")?, id(hi, "end")?);
         if lo > hi {
             bail!("--ids {text}: the range start {lo} is above its end {hi}");
         }
@@ -109,7 +118,11 @@ pub fn parse_ids(text: &str) -> anyhow::Result<Vec<ServoId>> {
             .map(|id| {
                 id.trim()
                     .parse::<u8>()
-                    .with_context(|| format!("--ids: {id:?}"))
+                    .ok()
+                    .filter(|&i| i <= ServoId::MAX_SERVO_ID)
+                    .with_context(|| {
+                        format!("--ids {text}: {id:?} is out of range: allowed 0..=253")
+                    })
             })
             .collect::<anyhow::Result<_>>()?
     };
