@@ -43,6 +43,21 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // `polyroll ... | head`: stdout closed early is not a crash. Rust ignores SIGPIPE, so the
+    // next print panics; end quietly, with the shell's status for a broken pipe (128 + 13).
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let text = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if text.starts_with("failed printing to stdout") && text.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default_hook(info);
+    }));
     // Verbosity as RUST_LOG says (e.g. RUST_LOG=info or RUST_LOG=polyroll=debug); quiet otherwise.
     tracing_subscriber::fmt()
         .with_env_filter(

@@ -204,3 +204,56 @@ fn bad_input_creates_no_output_folder() {
         assert!(!dir.exists(), "{args:?} created {}", dir.display());
     }
 }
+
+#[test]
+fn individuals_are_appended_and_a_resumed_run_writes_the_same_files() {
+    let (a, b) = (scratch("whole5"), scratch("cut3"));
+    let run = |dir: &std::path::Path, generations: &str, extra: &[&str]| {
+        let d = dir.to_string_lossy().into_owned();
+        let mut args = vec![
+            "optimize",
+            "--objective",
+            "analytic",
+            "--method",
+            "fga",
+            "--population",
+            "12",
+            "--seed",
+            "5",
+            "--quiet",
+            "--out",
+            &d,
+        ];
+        if !extra.contains(&"--resume") {
+            args.extend(["--generations", generations]);
+        }
+        args.extend(extra);
+        let (code, _, err) = polyroll(&args);
+        assert_eq!(code, 0, "{err}");
+    };
+    run(&a, "5", &[]);
+    run(&b, "3", &[]);
+    // Raise the budget (a documented edit of both files), and add a row of a generation the
+    // checkpoint does not have, as a run killed after its last checkpoint would leave.
+    for (file, key) in [("checkpoint.json", "settings"), ("run.json", "")] {
+        let path = b.join(file);
+        let mut j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        if key.is_empty() {
+            j["generations"] = 5.into();
+        } else {
+            j[key]["budget"]["max_generations"] = 5.into();
+        }
+        std::fs::write(&path, j.to_string()).unwrap();
+    }
+    let ind = b.join("individuals.csv");
+    let mut text = std::fs::read_to_string(&ind).unwrap();
+    text.push_str("3,1,0,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5,0.5\n");
+    std::fs::write(&ind, text).unwrap();
+    run(&b, "5", &["--resume"]);
+    let read = |d: &std::path::Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+    assert_eq!(read(&a, "individuals.csv"), read(&b, "individuals.csv"));
+    assert_eq!(read(&a, "individuals.csv").lines().count(), 1 + 5 * 12);
+    assert_eq!(read(&a, "best.toml"), read(&b, "best.toml"));
+    let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
+}

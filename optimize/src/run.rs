@@ -445,6 +445,11 @@ impl Optimizer {
         &self.history
     }
 
+    /// The individuals of the last generation run (in this session), in index order.
+    pub fn last_evaluated(&self) -> &[Individual] {
+        &self.last_evaluated
+    }
+
     /// Failure counts so far.
     pub fn failures(&self) -> &FailureStats {
         &self.failures

@@ -410,6 +410,54 @@ fn check_grid4_budget(args: &OptimizeArgs, dimension: usize) -> anyhow::Result<(
     Ok(())
 }
 
+/// individuals.csv: its header, and one row per individual (appended generation by generation).
+struct IndividualsCsv {
+    file: std::io::BufWriter<std::fs::File>,
+}
+
+impl IndividualsCsv {
+    /// A new file for a new run; for a resumed run, the existing file cut to the generations
+    /// before the checkpoint's (a run killed after its last checkpoint appended more).
+    fn open(path: &Path, header: &str, resume_at: Option<u64>) -> anyhow::Result<Self> {
+        let mut text = format!("{header}\n");
+        if let Some(generation) = resume_at
+            && let Ok(old) = std::fs::read_to_string(path)
+        {
+            for line in old.lines().skip(1) {
+                let g: Option<u64> = line.split(',').next().and_then(|g| g.parse().ok());
+                if g.is_some_and(|g| g < generation) {
+                    text.push_str(line);
+                    text.push('\n');
+                }
+            }
+        }
+        std::fs::write(path, &text).with_context(|| format!("writing {}", path.display()))?;
+        let file = std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .with_context(|| format!("writing {}", path.display()))?;
+        Ok(Self {
+            file: std::io::BufWriter::new(file),
+        })
+    }
+
+    fn append(&mut self, individuals: &[polyroll_optimize::Individual]) -> anyhow::Result<()> {
+        use std::io::Write;
+        for i in individuals {
+            let genes: Vec<String> = i.genes.iter().map(|g| g.to_string()).collect();
+            writeln!(
+                self.file,
+                "{},{},{},{}",
+                i.generation,
+                i.seed,
+                i.fitness,
+                genes.join(",")
+            )?;
+        }
+        Ok(())
+    }
+}
+
 /// Wall seconds between checkpoint writes.
 const CHECKPOINT_EVERY_S: f64 = 2.0;
 
@@ -456,7 +504,9 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
             }
             (None, None) => Budget::generations(30),
         };
-        let settings = RunSettings::new(args.seed_value(), budget).recording_individuals();
+        // Individuals are appended to individuals.csv as they come, not kept in the
+        // checkpoint: it holds the search state and the history only.
+        let settings = RunSettings::new(args.seed_value(), budget);
         Optimizer::new(objective, method(args, objective.dimension()), settings)?
     };
     // Everything is checked: only now is anything written.
@@ -480,6 +530,16 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
         );
         b
     });
+    let names: Vec<String> = problem
+        .params(&vec![0.5; objective.dimension()])
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect();
+    let mut individuals = IndividualsCsv::open(
+        &args.out.join("individuals.csv"),
+        &format!("generation,seed,fitness,{}", names.join(",")),
+        args.resume.then(|| optimizer.generation()),
+    )?;
     let start = std::time::Instant::now();
     let mut last_save = start;
     pool.install(|| -> anyhow::Result<()> {
@@ -512,13 +572,17 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
                 evaluations = record.evaluations,
                 "generation"
             );
+            individuals.append(optimizer.last_evaluated())?;
             // The checkpoint holds the whole run: write it at most every CHECKPOINT_EVERY_S of
             // wall time (a killed run loses at most that much), and always at the end.
             if last_save.elapsed().as_secs_f64() >= CHECKPOINT_EVERY_S {
+                // The rows of every checkpointed generation are on disk first.
+                std::io::Write::flush(&mut individuals.file)?;
                 optimizer.checkpoint().save(&checkpoint_path)?;
                 last_save = std::time::Instant::now();
             }
         }
+        std::io::Write::flush(&mut individuals.file)?;
         optimizer.checkpoint().save(&checkpoint_path)?;
         Ok(())
     })?;
@@ -586,23 +650,6 @@ fn write_outputs(
         ));
     }
     std::fs::write(dir.join("history.csv"), h)?;
-    let names: Vec<String> = problem
-        .params(&result.best_genes)
-        .into_iter()
-        .map(|(k, _)| k)
-        .collect();
-    let mut ind = format!("generation,seed,fitness,{}\n", names.join(","));
-    for i in result.individuals.iter().flatten() {
-        let genes: Vec<String> = i.genes.iter().map(|g| g.to_string()).collect();
-        ind.push_str(&format!(
-            "{},{},{},{}\n",
-            i.generation,
-            i.seed,
-            i.fitness,
-            genes.join(",")
-        ));
-    }
-    std::fs::write(dir.join("individuals.csv"), ind)?;
     if with_best {
         std::fs::write(
             dir.join("best.toml"),
