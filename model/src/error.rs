@@ -24,7 +24,7 @@ pub enum ModelError {
     Config(String),
     /// The engine rejected the scene.
     #[error("engine: {0}")]
-    Engine(#[from] polyroll_engine::BuildError),
+    Engine(polyroll_engine::BuildError),
     /// A rollout stopped by its wall-clock budget.
     #[error(
         "stopped by the wall-clock budget of {budget_s} s: {simulated_s:.3} of {duration_s} s \
@@ -42,7 +42,21 @@ pub enum ModelError {
     },
     /// The engine failed during a rollout.
     #[error("rollout: {0}")]
-    Step(#[from] polyroll_engine::StepError),
+    Step(polyroll_engine::StepError),
+}
+
+// By hand rather than `#[from]`: the message already holds the engine's, and a `source` would
+// print it twice in an error chain.
+impl From<polyroll_engine::BuildError> for ModelError {
+    fn from(e: polyroll_engine::BuildError) -> Self {
+        Self::Engine(e)
+    }
+}
+
+impl From<polyroll_engine::StepError> for ModelError {
+    fn from(e: polyroll_engine::StepError) -> Self {
+        Self::Step(e)
+    }
 }
 
 impl ModelError {
