@@ -121,3 +121,31 @@ fn a_finished_run_resumes_to_itself_and_a_raised_budget_continues_it() {
     let straight = optimize(&objective, method, settings15).unwrap();
     assert!(continued.same_outcome(&straight));
 }
+
+#[test]
+fn a_checkpoint_with_an_impossible_cmaes_state_is_rejected_as_corrupt() {
+    let objective = NoisyFailingSphere::new(3);
+    let method = Method::Cmaes(polyroll_optimize::CmaesParams::default());
+    let mut run = Optimizer::new(&objective, method, settings()).unwrap();
+    for _ in 0..3 {
+        run.step(&objective).unwrap();
+    }
+    let good: serde_json::Value =
+        serde_json::from_str(&run.checkpoint().to_json().unwrap()).unwrap();
+    for (edit, needle) in [
+        ("sigma", "sigma"),
+        ("covariance", "covariance"),
+        ("mean", "mean"),
+    ] {
+        let mut j = good.clone();
+        match edit {
+            "sigma" => j["state"]["sigma"] = 1e308.into(),
+            // Off-diagonal entry changed alone: C is no longer B D^2 B^T (nor symmetric).
+            "covariance" => j["state"]["covariance"][1] = 5.0.into(),
+            _ => j["state"]["mean"] = serde_json::json!([0.5, 0.5]),
+        }
+        let cp = Checkpoint::from_json(&j.to_string()).unwrap();
+        let e = resume(&objective, cp).unwrap_err().to_string();
+        assert!(e.contains(needle), "{edit}: {e}");
+    }
+}

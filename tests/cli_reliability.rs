@@ -1,0 +1,144 @@
+//! The reliability cases reported by name (besides the generated ones of `cli_fuzz.rs`): a
+//! failed command writes nothing, a design the solver cannot handle is refused, a rollout
+//! stops at its wall-clock budget, a sample rate above 1/dt warns, and errors are one line.
+
+use std::process::Command;
+
+fn polyroll(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_polyroll"))
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("polyroll-cli-rel-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn one_line(err: &str) -> &str {
+    let line = err.trim();
+    assert_eq!(line.lines().count(), 1, "{err}");
+    line
+}
+
+#[test]
+fn a_failing_output_path_is_found_before_anything_is_written() {
+    let out = scratch("o");
+    let o = out.to_string_lossy().into_owned();
+    let (code, _, err) = polyroll(&[
+        "simulate",
+        "--preset",
+        "octagon-rolling",
+        "--out",
+        &o,
+        "--replay",
+        "/proc/x.html",
+    ]);
+    assert_eq!(code, 2);
+    assert!(one_line(&err).contains("--replay /proc/x.html"), "{err}");
+    assert!(!out.exists(), "simulate wrote {o} before failing");
+    let (code, _, err) = polyroll(&[
+        "schedule",
+        "--preset",
+        "prototype-icosahedron",
+        "--format",
+        "syncwrite",
+        "--allow-infeasible",
+        "--no-closed-loop",
+        "--out",
+        "/proc/x.bin",
+    ]);
+    assert_eq!(code, 2);
+    assert!(one_line(&err).contains("/proc/x.bin"), "{err}");
+    let (code, _, err) = polyroll(&["validate", "--quick", "--out", "/proc/x"]);
+    assert_eq!(code, 2);
+    assert!(one_line(&err).contains("--out /proc/x"), "{err}");
+}
+
+#[test]
+fn mass_ratios_the_solver_cannot_handle_are_refused_and_budgets_stop_runs() {
+    for sets in [
+        ["frame.mass=1e-6", "mass.mass=1000"],
+        ["frame.mass=1000", "mass.mass=1e-9"],
+    ] {
+        let (code, _, err) = polyroll(&[
+            "simulate",
+            "--preset",
+            "prototype-icosahedron",
+            "--set",
+            sets[0],
+            "--set",
+            sets[1],
+        ]);
+        assert_eq!(code, 2, "{sets:?}");
+        assert!(one_line(&err).contains("mass.mass / frame mass"), "{err}");
+    }
+    let (code, _, err) = polyroll(&[
+        "simulate",
+        "--preset",
+        "octagon-rolling",
+        "--max-wall-seconds",
+        "0.02",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        one_line(&err).contains("wall-clock budget of 0.02 s"),
+        "{err}"
+    );
+}
+
+#[test]
+fn silent_cases_now_speak() {
+    let (code, _, err) = polyroll(&[
+        "simulate",
+        "--preset",
+        "octagon-rolling",
+        "--set",
+        "sim.duration=0.05",
+        "--set",
+        "sim.sample_rate=5000",
+    ]);
+    assert_eq!(code, 0);
+    assert!(
+        one_line(&err).starts_with("warning: sim.sample_rate = 5000 Hz"),
+        "{err}"
+    );
+    // [mass.strings] on a design whose suspension ignores it.
+    let strings = "mass.strings={anchors = \"vertices\", spring_stiffness = 300.0, \
+                   spring_rest_length = 0.05, exit_radius = 0.02, pretension = 1.0}";
+    let (code, _, err) = polyroll(&["simulate", "--preset", "octagon-rolling", "--set", strings]);
+    assert_eq!(code, 2);
+    assert!(one_line(&err).contains("only with mass.suspension = \"strings\""), "{err}");
+    let (code, _, err) = polyroll(&[
+        "simulate",
+        "--preset",
+        "octagon-rolling",
+        "--set",
+        "frame.inertia=[1, 2]",
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        one_line(&err).contains("frame.inertia: expected a model name"),
+        "{err}"
+    );
+    // An engine failure is printed once.
+    let (code, _, err) = polyroll(&[
+        "simulate",
+        "--preset",
+        "octagon-rolling",
+        "--set",
+        "drive.omega=1000",
+        "--set",
+        "sim.duration=2",
+    ]);
+    assert_eq!(code, 2);
+    let line = one_line(&err);
+    assert_eq!(line.matches("non-finite").count(), 1, "{line}");
+}
