@@ -115,7 +115,10 @@ fn silent_cases_now_speak() {
                    spring_rest_length = 0.05, exit_radius = 0.02, pretension = 1.0}";
     let (code, _, err) = polyroll(&["simulate", "--preset", "octagon-rolling", "--set", strings]);
     assert_eq!(code, 2);
-    assert!(one_line(&err).contains("only with mass.suspension = \"strings\""), "{err}");
+    assert!(
+        one_line(&err).contains("only with mass.suspension = \"strings\""),
+        "{err}"
+    );
     let (code, _, err) = polyroll(&[
         "simulate",
         "--preset",
@@ -141,4 +144,34 @@ fn silent_cases_now_speak() {
     assert_eq!(code, 2);
     let line = one_line(&err);
     assert_eq!(line.matches("non-finite").count(), 1, "{line}");
+}
+
+#[test]
+fn fractions_are_accepted_wherever_a_step_is() {
+    let run = |extra: &[&str]| {
+        let mut a = vec![
+            "simulate",
+            "--preset",
+            "octagon-rolling",
+            "--duration",
+            "2",
+            "--json",
+        ];
+        a.extend(extra);
+        let (code, out, err) = polyroll(&a);
+        assert_eq!(code, 0, "{extra:?}: {err}");
+        let mut j: serde_json::Value = serde_json::from_str(&out).unwrap();
+        j["wall_time_s"] = 0.into();
+        j
+    };
+    let decimal = run(&["--set", &format!("sim.dt={:?}", 1.0f64 / 60.0)]);
+    assert_eq!(run(&["--dt", "1/60"]), decimal);
+    assert_eq!(run(&["--set", "sim.dt=1/60"]), decimal);
+    assert_eq!(decimal["dt"], 1.0 / 60.0);
+    let (code, _, err) = polyroll(&["simulate", "--preset", "octagon-rolling", "--dt", "1/0"]);
+    assert_eq!(code, 2);
+    assert!(
+        one_line(&err).contains("sim.dt = inf is out of range"),
+        "{err}"
+    );
 }

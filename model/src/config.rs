@@ -346,8 +346,11 @@ fn default_dt() -> f64 {
 fn default_duration() -> f64 {
     10.0
 }
+/// The trajectory's default sample rate, in Hz.
+pub const DEFAULT_SAMPLE_RATE: f64 = 100.0;
+
 fn default_rate() -> f64 {
-    100.0
+    DEFAULT_SAMPLE_RATE
 }
 
 impl Default for SimConfig {
@@ -399,6 +402,25 @@ pub fn from_toml_str(text: &str, overrides: &[String]) -> Result<Config, ModelEr
     Ok(config)
 }
 
+/// `raw` read as a TOML value (number, bool, array, quoted string, inline table) or, failing
+/// that, as a bare string.
+fn parse_toml_value(raw: &str) -> toml::Value {
+    match format!("v = {raw}").parse::<toml::Table>() {
+        Ok(mut t) => t
+            .remove("v")
+            .unwrap_or(toml::Value::String(raw.to_string())),
+        Err(_) => toml::Value::String(raw.trim().to_string()),
+    }
+}
+
+/// A number as a user writes it: a decimal (`0.001`, `1e-3`) or a fraction of two (`1/60`).
+pub fn parse_number(text: &str) -> Option<f64> {
+    match text.trim().split_once('/') {
+        Some((a, b)) => Some(a.trim().parse::<f64>().ok()? / b.trim().parse::<f64>().ok()?),
+        None => text.trim().parse().ok(),
+    }
+}
+
 /// Applies one `a.b.c=value` override; `value` is read as a TOML value (number, bool, array,
 /// quoted string) or, failing that, as a bare string.
 pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), ModelError> {
@@ -410,11 +432,11 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), M
     let (path, raw) = assignment.split_once('=').ok_or_else(|| {
         ModelError::Config(format!("--set {assignment:?}: expected key.path=value"))
     })?;
-    let value: toml::Value = match format!("v = {raw}").parse::<toml::Table>() {
-        Ok(mut t) => t
-            .remove("v")
-            .unwrap_or(toml::Value::String(raw.to_string())),
-        Err(_) => toml::Value::String(raw.trim().to_string()),
+    // A fraction (`sim.dt=1/60`) is a number, as on the command line's --dt.
+    let fraction = raw.contains('/').then(|| parse_number(raw)).flatten();
+    let value: toml::Value = match fraction {
+        Some(v) => toml::Value::Float(v),
+        None => parse_toml_value(raw),
     };
     let keys: Vec<&str> = path.trim().split('.').collect();
     let mut node = table;

@@ -11,8 +11,8 @@ use std::process::ExitCode;
 pub struct SimulateArgs {
     #[command(flatten)]
     pub source: ConfigSource,
-    /// Time step h, in s (overrides sim.dt).
-    #[arg(long, value_name = "S")]
+    /// Time step h, in s (overrides sim.dt; `1/60` is accepted).
+    #[arg(long, value_name = "S", value_parser = step)]
     pub dt: Option<f64>,
     /// Simulated duration, in s (overrides sim.duration).
     #[arg(long, value_name = "S")]
@@ -31,6 +31,12 @@ pub struct SimulateArgs {
     pub replay: Option<std::path::PathBuf>,
 }
 
+/// A number or a fraction (`1/60`); its range is sim.dt's, checked with the configuration.
+fn step(text: &str) -> Result<f64, String> {
+    polyroll_model::config::parse_number(text)
+        .ok_or_else(|| format!("{text:?} is not a number or a fraction like 1/60"))
+}
+
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     if let Some(dir) = &args.out {
@@ -41,7 +47,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     let mut source = args.source.clone();
     if let Some(dt) = args.dt {
-        source.overrides.push(format!("sim.dt={dt}"));
+        source.overrides.push(format!("sim.dt={dt:?}"));
     }
     if let Some(d) = args.duration {
         source.overrides.push(format!("sim.duration={d}"));
@@ -53,7 +59,10 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     let config = source.load()?;
     let robot = Robot::build(&config)?;
-    if config.sim.sample_rate * config.sim.dt > 1.0 + 1e-9 {
+    // A rate the user asked for that the step cannot give (the default rate is simply capped).
+    if config.sim.sample_rate != polyroll_model::config::DEFAULT_SAMPLE_RATE
+        && config.sim.sample_rate * config.sim.dt > 1.0 + 1e-9
+    {
         eprintln!(
             "warning: sim.sample_rate = {} Hz is above 1 / sim.dt = {} Hz: the trajectory is \
              sampled every step instead",

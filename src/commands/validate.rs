@@ -36,16 +36,8 @@ pub struct ValidateArgs {
 
 /// A step size in s: a number (`0.001`) or a fraction (`1/60`).
 fn parse_step(text: &str) -> Result<f64, String> {
-    let value = match text.split_once('/') {
-        Some((a, b)) => {
-            let (a, b): (f64, f64) = (
-                a.trim().parse().map_err(|e| format!("{text:?}: {e}"))?,
-                b.trim().parse().map_err(|e| format!("{text:?}: {e}"))?,
-            );
-            a / b
-        }
-        None => text.trim().parse().map_err(|e| format!("{text:?}: {e}"))?,
-    };
+    let value = polyroll_model::config::parse_number(text)
+        .ok_or_else(|| format!("{text:?}: not a number or a fraction like 1/60"))?;
     if value.is_finite() && (1e-5..=0.05).contains(&value) {
         Ok(value)
     } else {
