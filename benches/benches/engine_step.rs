@@ -1,9 +1,9 @@
-//! Engine benchmarks: `World::step` on the resting octagon and the rolling robot scene, and the
-//! impulse solve alone with 1, 2, 4 and 8 contacts on the fast path and on clarabel (fast path
+//! Engine benchmarks: `World::step` on the resting octagon (the robot's own steps are measured
+//! through the model, `preset_step`), and the impulse solve alone with 1, 2, 4 and 8 contacts on the fast path and on clarabel (fast path
 //! and Newton off).
 
-use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use polyroll_benches::{resting_octagon, resting_problem, robot, settled};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use polyroll_benches::{resting_octagon, resting_problem, settled};
 use polyroll_engine::{ContactParams, ImpulseSolver};
 use std::hint::black_box;
 
@@ -19,23 +19,6 @@ fn step_benches(c: &mut Criterion) {
             world.step(black_box(h)).expect("step");
         });
         world.set_state(snapshot.clone()).expect("state");
-    });
-    // The robot rolling: 2000 consecutive steps from a snapshot taken once it rolls.
-    let rolling = settled(&robot(), h, 3000);
-    let start = rolling.state().clone();
-    let mut world = rolling;
-    let window = 2000u64;
-    g.throughput(Throughput::Elements(window));
-    g.sample_size(20);
-    g.bench_function("robot_rolling_1ms_x2000", |b| {
-        b.iter_batched(
-            || start.clone(),
-            |s| {
-                world.set_state(s).expect("state");
-                world.run(h, window as usize).expect("steps");
-            },
-            BatchSize::SmallInput,
-        );
     });
     g.finish();
 }

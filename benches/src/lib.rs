@@ -12,11 +12,6 @@ pub fn resting_octagon() -> Scene {
     scenes::prism_on_incline(8, 0.25, 0.3, 1.0, 0.0, 0.8).expect("valid scene")
 }
 
-/// The robot's scene: the octagon with its spring-driven moving mass, rolling.
-pub fn robot() -> Scene {
-    scenes::RobotScene::default().build().expect("valid scene")
-}
-
 /// A settled world of `scene` after `steps` steps of `h`.
 pub fn settled(scene: &Scene, h: f64, steps: usize) -> World {
     let mut w = World::new(scene.model.clone(), scene.state.clone()).expect("valid world");

@@ -52,16 +52,6 @@ impl MassProperties {
         Ok(Self { mass, com, inertia })
     }
 
-    /// A solid sphere of mass m (kg) and radius r (m) centred at the origin: I = 2/5 m r^2.
-    pub fn solid_sphere(mass: f64, radius: f64) -> Result<Self, BuildError> {
-        check::positive("radius", radius, "m")?;
-        Self::new(
-            mass,
-            DVec3::ZERO,
-            DMat3::from_diagonal(DVec3::splat(0.4 * mass * radius * radius)),
-        )
-    }
-
     /// A uniform box of mass m (kg) and full side lengths `size` (m), centred at the origin.
     pub fn solid_box(mass: f64, size: DVec3) -> Result<Self, BuildError> {
         for (i, s) in size.to_array().iter().enumerate() {

@@ -158,11 +158,13 @@ pub fn prism_on_incline(
     })
 }
 
-/// Parameters of the robot's benchmark scene: a solid octagonal prism with a point mass that a
-/// zero-length spring k = m_m w^2 (Eq. 4) pulls toward a rest point moving around an ellipse in
-/// the frame's own coordinates (the `body` suspension).
+/// A generic scene of the engine's moving-anchor spring, for its own tests (determinism, no
+/// allocation): a solid prism with a point mass that a zero-length spring of stiffness
+/// k = m w^2 pulls toward an anchor moving around an ellipse fixed in the prism. It is not the
+/// robot: the robot's drive, suspension and spring laws live in the model crate
+/// (`polyroll_model::Robot`), and its benchmarks go through the presets.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RobotScene {
+pub struct DrivenMassScene {
     /// Number of sides n.
     pub sides: usize,
     /// Side length l, in m.
@@ -185,7 +187,7 @@ pub struct RobotScene {
     pub friction: f64,
 }
 
-impl Default for RobotScene {
+impl Default for DrivenMassScene {
     fn default() -> Self {
         Self {
             sides: 8,
@@ -202,7 +204,7 @@ impl Default for RobotScene {
     }
 }
 
-impl RobotScene {
+impl DrivenMassScene {
     /// Builds the scene, the frame at rest on a face and the mass at its sagged rest point.
     pub fn build(&self) -> Result<Scene, BuildError> {
         let (mut b, ground) = ground_builder(0.0)?;

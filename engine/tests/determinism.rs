@@ -4,7 +4,7 @@
 use polyroll_engine::{World, scenes};
 
 fn run(steps: usize) -> World {
-    let scene = scenes::RobotScene::default().build().unwrap();
+    let scene = scenes::DrivenMassScene::default().build().unwrap();
     let mut w = World::new(scene.model, scene.state).unwrap();
     w.run(1e-3, steps).unwrap();
     w
@@ -20,7 +20,7 @@ fn cloned_state_continues_identically() {
     let mut a = run(1500);
     let snapshot = a.state().clone();
     a.run(1e-3, 1500).unwrap();
-    let scene = scenes::RobotScene::default().build().unwrap();
+    let scene = scenes::DrivenMassScene::default().build().unwrap();
     let mut b = World::new(scene.model, snapshot).unwrap();
     b.run(1e-3, 1500).unwrap();
     assert_eq!(a.state().bit_hash(), b.state().bit_hash());

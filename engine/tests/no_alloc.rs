@@ -54,11 +54,11 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// Runs the rolling robot scene with `params` (4000 warm-up steps of 1 ms, 1500 counted, then
+/// Runs the driven-mass scene with `params` (4000 warm-up steps of 1 ms, 1500 counted, then
 /// the same at 1/60 s) and returns the steps per costliest solve path, the QP solves, and the
 /// allocations outside clarabel's timers.
 fn count(params: ContactParams, steps: &[f64]) -> ([usize; 4], usize, usize) {
-    let scene = scenes::RobotScene::default().build().unwrap();
+    let scene = scenes::DrivenMassScene::default().build().unwrap();
     let model = Arc::new((*scene.model).clone().with_contact_params(params));
     let mut world = World::new(model, scene.state).unwrap();
     let mut paths = [0usize; 4];

@@ -56,13 +56,6 @@ impl Ellipse {
         -self.omega * self.omega * self.offset(t)
     }
 
-    /// Largest horizontal excursion of q, r1 |cos phi| + r2 |sin phi| in the report's Eq. 11
-    /// form (exact for the axis-aligned cases), in m.
-    pub fn horizontal_reach(&self) -> f64 {
-        // max over t of |x(t)| = sqrt((r1 cos phi)^2 + (r2 sin phi)^2).
-        ((self.r1 * self.phi.cos()).powi(2) + (self.r2 * self.phi.sin()).powi(2)).sqrt()
-    }
-
     /// Largest distance of q from the centre, max(|r1|, |r2|), in m.
     pub fn reach(&self) -> f64 {
         self.r1.abs().max(self.r2.abs())

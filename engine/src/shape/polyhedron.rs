@@ -287,15 +287,6 @@ impl ConvexPolyhedron {
             second + outer(first, origin) + outer(origin, first) + outer(origin, origin) * volume;
         (volume, first_o, second_o)
     }
-
-    /// Support point: the vertex with the largest projection on `dir`.
-    pub fn support(&self, dir: DVec3) -> DVec3 {
-        self.vertices
-            .iter()
-            .copied()
-            .max_by(|a, b| a.dot(dir).total_cmp(&b.dot(dir)))
-            .unwrap_or(DVec3::ZERO)
-    }
 }
 
 /// a b^T.

@@ -836,26 +836,6 @@ pub struct FindVars {
     pub idealness_terms: [f64; 12],
 }
 
-impl FindVars {
-    /// The parameters in the form Eq. 8 reads them.
-    pub fn idealness_params(&self) -> IdealnessParams {
-        IdealnessParams {
-            mf: self.mf,
-            mm: self.mm,
-            pox: self.pox,
-            poy: self.poy,
-            l: self.l,
-            n: self.n,
-            r1: self.r1_frac,
-            r2: self.r2_frac,
-            rm: self.rm,
-            mu: self.mu,
-            phi: self.phi,
-            omega: self.omega,
-        }
-    }
-}
-
 /// Listing 3b, `find_vars`: genes (any reals; the GA keeps them in [0, 1]) to parameters.
 ///
 /// Each parameter is `x(1) + (x(end) - x(1)) * gene` over [`FIND_VARS_RANGES`]; `n` is
