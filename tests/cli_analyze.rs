@@ -1,19 +1,10 @@
 //! `polyroll analyze` reproduces the report's MATLAB listings as run in GNU Octave (the
 //! fixtures in model/tests/fixtures), through the command line.
 
-use std::process::Command;
+mod common;
 
-fn polyroll(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_polyroll"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::polyroll;
+
 
 fn fixture(name: &str) -> String {
     std::fs::read_to_string(format!(

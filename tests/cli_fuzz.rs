@@ -4,19 +4,10 @@
 //! ranges and paths for every subcommand. Each must exit 2 with one line on stderr that names
 //! what was wrong, and write nothing. All failures are collected and reported together.
 
-use std::process::Command;
+mod common;
 
-fn polyroll(args: &[String]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_polyroll"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::polyroll;
+
 
 /// One bad input: the words, and a text the one-line error must contain.
 struct Case {

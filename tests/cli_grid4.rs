@@ -2,26 +2,10 @@
 //! of each round in individuals.csv, a loadable best.toml, resume, and the refusal of a budget
 //! that cannot hold the rounds asked for (with the counts).
 
-use std::process::Command;
+mod common;
 
-fn polyroll(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_polyroll"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::{polyroll, scratch};
 
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("polyroll-cli-grid4-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 fn run(dir: &str, rounds: &str, extra: &[&str]) -> (i32, String, String) {
     let mut args = vec![

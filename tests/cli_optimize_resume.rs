@@ -2,26 +2,10 @@
 //! again with another value, and a corrupt checkpoint; a run in which every evaluation failed
 //! exits 1 without best.toml; bad input writes nothing.
 
-use std::process::Command;
+mod common;
 
-fn polyroll(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_polyroll"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::{polyroll, scratch};
 
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("polyroll-cli-resume-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 #[test]
 fn resume_refuses_changed_settings_and_corrupt_checkpoints() {

@@ -2,25 +2,10 @@
 //! failed command writes nothing, a design the solver cannot handle is refused, a rollout
 //! stops at its wall-clock budget, a sample rate above 1/dt warns, and errors are one line.
 
-use std::process::Command;
+mod common;
 
-fn polyroll(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_polyroll"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::{polyroll, scratch};
 
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("polyroll-cli-rel-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 fn one_line(err: &str) -> &str {
     let line = err.trim();

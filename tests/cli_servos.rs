@@ -4,28 +4,12 @@
 //! and the packets on the wire are `schedule --format syncwrite`'s bytes; injected faults end in
 //! the documented behaviour.
 
+mod common;
+
+use common::{polyroll, scratch};
+
 use std::io::{BufRead, BufReader};
 use std::process::{Child, ChildStdin, Command, Stdio};
-
-fn polyroll(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_polyroll"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("polyroll-cli-servos-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
 
 /// An emulator process; dropping it closes its stdin, which stops it.
 struct Emulated {
@@ -119,7 +103,7 @@ fn dropped_corrupted_and_late_replies_are_retried_then_succeed() {
 
 #[test]
 fn play_logs_every_step_follows_the_goals_and_sends_the_export_bytes() {
-    let dir = scratch("play");
+    let dir = scratch_dir("play");
     let record = dir.join("wire.txt");
     let log = dir.join("run.csv");
     let bin = dir.join("schedule.bin");
@@ -201,7 +185,7 @@ fn play_logs_every_step_follows_the_goals_and_sends_the_export_bytes() {
 
 #[test]
 fn an_overload_stops_the_play_naming_the_servo_and_the_others_hold() {
-    let dir = scratch("overload");
+    let dir = scratch_dir("overload");
     let log = dir.join("run.csv");
     let log_s = log.to_string_lossy().into_owned();
     // Servo 5 overloads after 40 of its instructions: well into the streaming.
@@ -336,4 +320,11 @@ fn ctrl_c_stops_the_play_safely() {
         "{err}"
     );
     emu.finish();
+}
+
+/// A scratch folder, created.
+fn scratch_dir(name: &str) -> std::path::PathBuf {
+    let dir = scratch(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
 }

@@ -2,26 +2,10 @@
 //! overrides; bad grids, keys, values and metrics exit 2 with one line and write nothing; the
 //! same table on 1 and 2 threads.
 
-use std::process::Command;
+mod common;
 
-fn polyroll(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_polyroll"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::{polyroll, scratch};
 
-fn scratch(name: &str) -> std::path::PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("polyroll-cli-sweep-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
 
 const SHORT: [&str; 4] = ["--set", "sim.duration=3", "--set", "sim.dt=0.002"];
 
