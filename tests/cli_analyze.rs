@@ -5,7 +5,6 @@ mod common;
 
 use common::polyroll;
 
-
 fn fixture(name: &str) -> String {
     std::fs::read_to_string(format!(
         "{}/model/tests/fixtures/{name}",

@@ -8,7 +8,6 @@ mod common;
 
 use common::polyroll;
 
-
 /// One bad input: the words, and a text the one-line error must contain.
 struct Case {
     args: Vec<String>,

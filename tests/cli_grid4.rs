@@ -6,7 +6,6 @@ mod common;
 
 use common::{polyroll, scratch};
 
-
 fn run(dir: &str, rounds: &str, extra: &[&str]) -> (i32, String, String) {
     let mut args = vec![
         "optimize",

@@ -6,7 +6,6 @@ mod common;
 
 use common::{polyroll, scratch};
 
-
 #[test]
 fn resume_refuses_changed_settings_and_corrupt_checkpoints() {
     let dir = scratch("analytic");

@@ -6,7 +6,6 @@ mod common;
 
 use common::{polyroll, scratch};
 
-
 fn one_line(err: &str) -> &str {
     let line = err.trim();
     assert_eq!(line.lines().count(), 1, "{err}");

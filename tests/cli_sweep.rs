@@ -6,7 +6,6 @@ mod common;
 
 use common::{polyroll, scratch};
 
-
 const SHORT: [&str; 4] = ["--set", "sim.duration=3", "--set", "sim.dt=0.002"];
 
 #[test]

@@ -945,14 +945,8 @@ pub struct GeneralReport {
     pub series: ListingSeries,
 }
 
-/// `rolling_check_general`'s fixed time steps per radian.
-pub const GENERAL_TSNUM: f64 = 100.0;
-
-/// Listing 3a, `rolling_check_general`: the GA's fitness of one genome (gene order
-/// [`GENE_NAMES`]).
-///
-/// Errors only if a gene is not finite, or the genes give `omega <= 0` (no time grid).
-pub fn rolling_check_general(genes: &[f64; 12]) -> Result<GeneralReport, ModelError> {
+/// Every gene finite (the listing would run on with NaN; the port refuses it, naming the gene).
+fn check_finite_genes(genes: &[f64; 12]) -> Result<(), ModelError> {
     for (name, gene) in GENE_NAMES.iter().zip(genes) {
         if !gene.is_finite() {
             return Err(ModelError::range(
@@ -962,6 +956,18 @@ pub fn rolling_check_general(genes: &[f64; 12]) -> Result<GeneralReport, ModelEr
             ));
         }
     }
+    Ok(())
+}
+
+/// `rolling_check_general`'s fixed time steps per radian.
+pub const GENERAL_TSNUM: f64 = 100.0;
+
+/// Listing 3a, `rolling_check_general`: the GA's fitness of one genome (gene order
+/// [`GENE_NAMES`]).
+///
+/// Errors only if a gene is not finite, or the genes give `omega <= 0` (no time grid).
+pub fn rolling_check_general(genes: &[f64; 12]) -> Result<GeneralReport, ModelError> {
+    check_finite_genes(genes)?;
     let vars = find_vars(genes);
     let geometry = ListingGeometry::prism(vars.n);
     let t = listing_time_grid(GENERAL_TSNUM, vars.omega)?;
@@ -1014,15 +1020,7 @@ pub fn rolling_check_general(genes: &[f64; 12]) -> Result<GeneralReport, ModelEr
 /// (`tests/regress_octave_fixtures.rs` and the tests below compare the bits). This is the
 /// analytic objective's hot path: about 3x fewer cycles than building the report's series.
 pub fn general_fitness(genes: &[f64; 12]) -> Result<f64, ModelError> {
-    for (name, gene) in GENE_NAMES.iter().zip(genes) {
-        if !gene.is_finite() {
-            return Err(ModelError::range(
-                *name,
-                gene,
-                "finite (the GA uses [0, 1])",
-            ));
-        }
-    }
+    check_finite_genes(genes)?;
     let vars = find_vars(genes);
     let geometry = ListingGeometry::prism(vars.n);
     let (inc, limit) = listing_time_steps(GENERAL_TSNUM, vars.omega)?;
