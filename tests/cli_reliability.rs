@@ -159,3 +159,29 @@ fn fractions_are_accepted_wherever_a_step_is() {
         "{err}"
     );
 }
+
+#[test]
+fn a_range_error_in_a_config_file_gives_its_line() {
+    let dir = scratch("file");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, toml, _) = polyroll(&["presets", "--show", "octagon-rolling"]);
+    assert_eq!(code, 0);
+    let bad = toml.replacen("friction = 0.5", "friction = -3", 1);
+    let line = bad
+        .lines()
+        .position(|l| l.trim() == "friction = -3")
+        .unwrap()
+        + 1;
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, bad).unwrap();
+    let f = file.to_string_lossy().into_owned();
+    let (code, _, err) = polyroll(&["simulate", "--config", &f]);
+    assert_eq!(code, 2);
+    assert!(
+        one_line(&err).contains(&format!(
+            "line {line}: ground.friction = -3 is out of range"
+        )),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
