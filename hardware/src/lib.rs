@@ -115,6 +115,7 @@ pub mod protocol;
 pub mod report;
 pub mod schedule;
 pub mod servo;
+pub mod servo_model;
 pub mod sizing;
 pub mod tracking;
 pub mod units;
