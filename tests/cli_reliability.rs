@@ -185,3 +185,33 @@ fn a_range_error_in_a_config_file_gives_its_line() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_schedule_over_the_stall_torque_is_infeasible_on_torque() {
+    let run = |r: &str| {
+        let (code, out, err) = polyroll(&[
+            "schedule",
+            "--preset",
+            "prototype-icosahedron",
+            "--pulley-radius",
+            r,
+            "--json",
+        ]);
+        let j: serde_json::Value = serde_json::from_str(&out).unwrap_or_else(|_| panic!("{err}"));
+        (code, j)
+    };
+    // 30 mm: fast enough, and above 1/5 of the stall torque (a warning, still feasible).
+    let (code, j) = run("0.03");
+    assert_eq!(code, 0);
+    let need = j["torque_needed_nm"].as_f64().unwrap();
+    assert!(j["feasible"].as_bool().unwrap());
+    assert!(need > j["torque_recommended_nm"].as_f64().unwrap());
+    assert!(need < j["torque_ceiling_nm"].as_f64().unwrap());
+    // 200 mm: slow enough, but the strings need more than the stall torque.
+    let (code, j) = run("0.2");
+    assert_eq!(code, 1);
+    assert!(!j["feasible"].as_bool().unwrap());
+    assert!(j["max_speed_units_needed"].as_f64() <= j["speed_ceiling_units"].as_f64());
+    assert!(j["torque_needed_nm"].as_f64() > j["torque_ceiling_nm"].as_f64());
+    assert!(!j["closed_loop"]["executed"]["rolls"].as_bool().unwrap());
+}

@@ -55,11 +55,17 @@ pub struct RunOutcome {
     pub displacement_m: [f64; 3],
     /// False if the mass ever left the frame.
     pub mass_contained: bool,
+    /// Hops above 1 cm of clearance.
+    pub hops_above_1cm: u64,
     /// Largest string tension, N.
     pub max_string_tension_n: f64,
-    /// `faces_net != 0`.
+    /// What the optimizer means by rolling: at least [`ROLLS_MIN_NET_FACES_PER_30S`] net faces
+    /// forward per 30 s, no hop above 1 cm, and the mass inside the frame.
     pub rolls: bool,
 }
+
+/// Net faces forward per 30 s that count as rolling (scaled to the rollout's duration).
+pub const ROLLS_MIN_NET_FACES_PER_30S: f64 = 10.0;
 
 impl RunOutcome {
     fn of(summary: &Summary) -> Self {
@@ -69,8 +75,12 @@ impl RunOutcome {
             hops: summary.hops,
             displacement_m: summary.displacement_m,
             mass_contained: summary.mass_contained,
+            hops_above_1cm: summary.hops_above_1cm,
             max_string_tension_n: summary.max_spring_force_n,
-            rolls: summary.faces_net != 0,
+            rolls: summary.faces_net as f64
+                >= ROLLS_MIN_NET_FACES_PER_30S * summary.duration_s / 30.0
+                && summary.hops_above_1cm == 0
+                && summary.mass_contained,
         }
     }
 }
@@ -236,4 +246,55 @@ pub fn closed_loop_check(
         recommended_torque_nm: servo.recommended_max_load_nm(),
         executed: executed_outcome,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// "Rolls" is the optimizer's: >= 10 net faces forward per 30 s, no hop above 1 cm, the
+    /// mass inside; one backward face, or a hop, is not rolling.
+    #[test]
+    fn rolls_means_ten_net_faces_per_30_s_without_hops_with_the_mass_inside() {
+        let base = Summary {
+            duration_s: 30.0,
+            faces_net: 10,
+            mass_contained: true,
+            ..Summary::default()
+        };
+        assert!(RunOutcome::of(&base).rolls);
+        for s in [
+            Summary {
+                faces_net: 9,
+                ..base.clone()
+            },
+            Summary {
+                faces_net: -1,
+                ..base.clone()
+            },
+            Summary {
+                hops_above_1cm: 1,
+                ..base.clone()
+            },
+            Summary {
+                mass_contained: false,
+                ..base.clone()
+            },
+            Summary {
+                duration_s: 60.0,
+                faces_net: 19,
+                ..base.clone()
+            },
+        ] {
+            assert!(!RunOutcome::of(&s).rolls, "{s:?}");
+        }
+        assert!(
+            RunOutcome::of(&Summary {
+                duration_s: 60.0,
+                faces_net: 20,
+                ..base
+            })
+            .rolls
+        );
+    }
 }

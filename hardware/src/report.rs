@@ -47,6 +47,14 @@ pub struct ScheduleReport {
     pub pulley_radius_m: f64,
     /// True when every move fits under the speed ceiling.
     pub feasible: bool,
+    /// Peak torque the strings ask of a servo (largest tension x pulley radius, from the
+    /// closed-loop run), in N m; None without it.
+    pub torque_needed_nm: Option<f64>,
+    /// The servo's stall torque at the supply, in N m: above it the schedule is infeasible.
+    pub torque_ceiling_nm: f64,
+    /// ROBOTIS' recommended continuous load, 1/5 of the stall torque, in N m: above it, a
+    /// warning.
+    pub torque_recommended_nm: f64,
     /// Largest speed any move needs, in speed units.
     pub max_speed_units_needed: f64,
     /// The usable speed ceiling, in speed units.
@@ -117,6 +125,8 @@ impl ScheduleReport {
             Err(err) => (None, Some(err.to_string())),
         };
         let packet_bytes = 5 * schedule.servo_count() + 8;
+        let torque_needed = closed.as_ref().map(|c| c.pulley_torque_nm);
+        let torque_ceiling = options.servo.stall_torque_nm();
         Ok(Self {
             servos: schedule.servo_count(),
             steps: schedule.steps().len(),
@@ -127,7 +137,10 @@ impl ScheduleReport {
             amplitude_m: path.amplitude_m(),
             mapping: options.mapping,
             pulley_radius_m: options.mapping.effective_pulley_radius_m(),
-            feasible: feasibility.feasible,
+            feasible: feasibility.feasible && torque_needed.is_none_or(|t| t <= torque_ceiling),
+            torque_needed_nm: torque_needed,
+            torque_ceiling_nm: torque_ceiling,
+            torque_recommended_nm: options.servo.recommended_max_load_nm(),
             max_speed_units_needed: feasibility.max_speed_units_needed,
             speed_ceiling_units: feasibility.speed_ceiling_units,
             speed_ceiling_rpm: feasibility.speed_ceiling_rpm,
@@ -194,10 +207,30 @@ impl ScheduleReport {
                 if s.margin < 0.0 { "  TOO SLOW" } else { "" }
             ));
         }
+        if let Some(t) = self.torque_needed_nm {
+            let verdict = if t > self.torque_ceiling_nm {
+                "INFEASIBLE: above the stall torque"
+            } else if t > self.torque_recommended_nm {
+                "warning: above ROBOTIS' recommended 1/5 of the stall torque"
+            } else {
+                "ok"
+            };
+            out.push(format!(
+                "torque: {t:.3} N m needed, stall {:.3} N m, recommended {:.3} N m ({verdict})",
+                self.torque_ceiling_nm, self.torque_recommended_nm
+            ));
+        }
+        let speed_ok = self.max_speed_units_needed <= self.speed_ceiling_units;
         if self.feasible {
             out.push(format!(
                 "FEASIBLE: peak need {:.1} of {:.1} units",
                 self.max_speed_units_needed, self.speed_ceiling_units
+            ));
+        } else if speed_ok {
+            out.push(format!(
+                "INFEASIBLE on torque: {:.3} N m > stall {:.3} N m",
+                self.torque_needed_nm.unwrap_or(f64::NAN),
+                self.torque_ceiling_nm
             ));
         } else {
             let shown: Vec<String> = self
