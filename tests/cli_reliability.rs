@@ -213,5 +213,16 @@ fn a_schedule_over_the_stall_torque_is_infeasible_on_torque() {
     assert!(!j["feasible"].as_bool().unwrap());
     assert!(j["max_speed_units_needed"].as_f64() <= j["speed_ceiling_units"].as_f64());
     assert!(j["torque_needed_nm"].as_f64() > j["torque_ceiling_nm"].as_f64());
-    assert!(!j["closed_loop"]["executed"]["rolls"].as_bool().unwrap());
+    let c = &j["closed_loop"];
+    assert_eq!(c["rolls"], c["executed"]["rolls"]);
+    assert_eq!(c["faces_net"], c["executed"]["faces_net"]);
+    for key in [
+        "face_changes",
+        "hops_above_1cm",
+        "mass_contained",
+        "tracking_rms_m",
+    ] {
+        assert!(!c[key].is_null(), "closed_loop.{key}");
+    }
+    assert!(!c["rolls"].as_bool().unwrap());
 }

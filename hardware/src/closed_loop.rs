@@ -85,9 +85,20 @@ impl RunOutcome {
     }
 }
 
-/// The closed-loop comparison.
+/// The closed-loop comparison. Its top-level `faces_net`, `face_changes`, `hops_above_1cm`,
+/// `mass_contained` and `rolls` are the executed run's.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClosedLoopReport {
+    /// Net faces of the executed run.
+    pub faces_net: i64,
+    /// Face changes of the executed run.
+    pub face_changes: u64,
+    /// Hops above 1 cm of the executed run.
+    pub hops_above_1cm: u64,
+    /// The mass stayed inside the frame in the executed run.
+    pub mass_contained: bool,
+    /// The executed run rolls (see [`RunOutcome::rolls`]).
+    pub rolls: bool,
     /// The model with ideal string lengths.
     pub intended: RunOutcome,
     /// The model with the servos playing the schedule.
@@ -232,6 +243,11 @@ pub fn closed_loop_check(
     let executed_outcome = RunOutcome::of(&executed.summary);
     let servo = &schedule.options().servo;
     Ok(ClosedLoopReport {
+        faces_net: executed_outcome.faces_net,
+        face_changes: executed_outcome.face_changes,
+        hops_above_1cm: executed_outcome.hops_above_1cm,
+        mass_contained: executed_outcome.mass_contained,
+        rolls: executed_outcome.rolls,
         intended: RunOutcome::of(&intended.summary),
         tracking_rms_m: tracking.rms_m,
         mean_offset_m: tracking.mean_offset_m,
