@@ -48,7 +48,7 @@ pub enum MethodName {
 }
 
 /// Arguments of `polyroll optimize`.
-#[derive(Debug, Args)]
+#[derive(Debug, Clone, Args)]
 pub struct OptimizeArgs {
     /// The fitness to maximise [default: sim].
     #[arg(long, value_enum)]
@@ -162,21 +162,7 @@ fn run_key(args: &OptimizeArgs) -> anyhow::Result<RunKey> {
 /// For `--resume`: the arguments with the recorded settings filled in; a setting given with
 /// another value than the run's is an error naming it.
 fn resolve(args: &OptimizeArgs) -> anyhow::Result<OptimizeArgs> {
-    let mut a = OptimizeArgs {
-        objective: args.objective,
-        method: args.method,
-        source: args.source.clone(),
-        genes: args.genes.clone(),
-        seed: args.seed,
-        generations: args.generations,
-        population: args.population,
-        budget: args.budget,
-        threads: args.threads,
-        out: args.out.clone(),
-        resume: args.resume,
-        json: args.json,
-        quiet: args.quiet,
-    };
+    let mut a = args.clone();
     if !args.resume {
         return Ok(a);
     }

@@ -15,18 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// Arguments of `polyroll play`.
 #[derive(Debug, Args)]
 pub struct PlayArgs {
-    /// The serial port (required unless --dry-run).
-    #[arg(long, value_name = "DEV")]
-    pub port: Option<String>,
-    /// Baud rate, in bit/s.
-    #[arg(long, default_value_t = 1_000_000)]
-    pub baud: u32,
-    /// Retries after a timeout or a bad checksum (0..=10).
-    #[arg(long, default_value_t = 2)]
-    pub retries: u32,
-    /// Allowance for the adapter's latency, in ms.
-    #[arg(long, value_name = "MS", default_value_t = 20.0)]
-    pub latency_ms: f64,
+    #[command(flatten)]
+    pub port: PortArgs,
     #[command(flatten)]
     pub source: ConfigSource,
     #[command(flatten)]
@@ -87,7 +77,7 @@ pub fn run(args: &PlayArgs) -> anyhow::Result<ExitCode> {
     }
     let list = playlist(args)?;
     if args.dry_run {
-        let packet_s = bus_time_s(list.packet(0).encoded_len(), f64::from(args.baud))?;
+        let packet_s = bus_time_s(list.packet(0).encoded_len(), f64::from(args.port.baud))?;
         println!(
             "dry run: {} steps of {:.4} s to servos {:?}; each SYNC_WRITE {} bytes, {:.3} ms on the bus",
             list.steps.len(),
@@ -107,10 +97,8 @@ pub fn run(args: &PlayArgs) -> anyhow::Result<ExitCode> {
         }
         return Ok(ExitCode::SUCCESS);
     }
-    let port = args
-        .port
-        .clone()
-        .context("--port DEV is required (or --dry-run)")?;
+    // The port first: a missing or unopenable one leaves no log file behind.
+    let mut bus = args.port.open()?;
     let mut log_writer = match &args.log {
         Some(path) => {
             let mut w = csv::Writer::from_path(path)
@@ -130,13 +118,6 @@ pub fn run(args: &PlayArgs) -> anyhow::Result<ExitCode> {
         }
         None => None,
     };
-    let mut bus = PortArgs {
-        port,
-        baud: args.baud,
-        retries: args.retries,
-        latency_ms: args.latency_ms,
-    }
-    .open()?;
     let stop = Arc::new(AtomicBool::new(false));
     {
         let stop = stop.clone();

@@ -14,9 +14,10 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// The bus options shared by every command that opens a port.
 #[derive(Debug, Args, Clone)]
 pub struct PortArgs {
-    /// The serial port: /dev/ttyUSB0 (USB2Dynamixel / U2D2), or the path `servos emulate` prints.
+    /// The serial port: /dev/ttyUSB0 (USB2Dynamixel / U2D2), or the path `servos emulate` prints
+    /// (required, except by `play --dry-run`).
     #[arg(long, value_name = "DEV")]
-    pub port: String,
+    pub port: Option<String>,
     /// Baud rate, in bit/s (AX-12+ default 1000000).
     #[arg(long, default_value_t = 1_000_000)]
     pub baud: u32,
@@ -46,7 +47,11 @@ impl PortArgs {
                 self.latency_ms
             );
         }
-        let port = open_port(&self.port, self.baud)?;
+        let path = self
+            .port
+            .as_deref()
+            .context("--port DEV is required (or --dry-run for play)")?;
+        let port = open_port(path, self.baud)?;
         Ok(Bus::new(
             port,
             BusConfig {
@@ -192,7 +197,11 @@ fn scan(args: &ScanArgs) -> anyhow::Result<ExitCode> {
                 s.temperature_c
             );
         }
-        println!("{} servos found on {}", found.len(), args.port.port);
+        println!(
+            "{} servos found on {}",
+            found.len(),
+            args.port.port.as_deref().unwrap_or_default()
+        );
     }
     Ok(ExitCode::SUCCESS)
 }
