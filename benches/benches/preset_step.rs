@@ -1,9 +1,10 @@
 //! `World::step` of every preset, built through the model (`polyroll_model::Robot`, as
 //! `polyroll simulate` builds it), at 1 ms and 1/60 s: a window of consecutive steps from a
-//! snapshot taken after 2 s, so that every path the preset meets (fast path, Newton, clarabel,
-//! localised impacts) is in the measure. And the contact solve on problems harvested from the
-//! icosahedron gait at 1/60 s, by contact count and kind (stick, slide, mixed), on each path:
-//! `auto` (fast path, then Newton, then clarabel), `newton` (no fast path) and `clarabel`.
+//! snapshot taken after 2 s, so that every path the preset meets (fast path, Newton, primal,
+//! clarabel, localised impacts) is in the measure. And the contact solve on problems harvested
+//! from the icosahedron gait at 1/60 s, by contact count and kind (stick, slide, mixed), on each
+//! path: `auto` (fast path, then Newton, then the primal lagged cone, then clarabel), `newton`
+//! (no fast path), `primal` (the primal lagged cone alone) and `clarabel`.
 //!
 //!     cargo bench -p polyroll-benches --bench preset_step
 
@@ -54,10 +55,19 @@ fn solve_by_kind(c: &mut Criterion) {
             },
         ),
         (
+            "primal",
+            ContactParams {
+                fast_path: false,
+                newton: false,
+                ..default.clone()
+            },
+        ),
+        (
             "clarabel",
             ContactParams {
                 fast_path: false,
                 newton: false,
+                primal: false,
                 ..default
             },
         ),

@@ -52,7 +52,9 @@ pub struct StepStats {
     pub clarabel_solves: u32,
     /// Of those, solves that the semismooth Newton iteration finished.
     pub newton_solves: u32,
-    /// Clarabel QP solves (lagged-cone iterations) over the step's solves.
+    /// Of those, solves that the primal lagged-cone solver finished.
+    pub primal_solves: u32,
+    /// Lagged-cone QPs solved (by the primal solver or clarabel) over the step's solves.
     pub qp_solves: u32,
     /// Fast-path refusals by condition, in the order of [`crate::contact::Refusal::ALL`].
     pub refusals: [u32; 7],
@@ -62,6 +64,10 @@ pub struct StepStats {
     pub max_cone_violation: f64,
     /// Largest complementarity |lambda_n w_n| over the step's solves, N s m/s.
     pub max_complementarity: f64,
+    /// Largest KKT (Alart-Curnier natural) residual of the step's answers, relative to the
+    /// largest free contact velocity; 0 unless the world audits its solves
+    /// ([`World::set_kkt_audit`]).
+    pub max_kkt_residual: f64,
     /// Impacts localised inside the step.
     pub impacts: u32,
     /// Sub-steps integrated, including trials that were redone.
@@ -86,9 +92,10 @@ impl StepStats {
         match s.path {
             SolvePath::Clarabel => self.clarabel_solves += 1,
             SolvePath::Newton => self.newton_solves += 1,
+            SolvePath::Primal => self.primal_solves += 1,
             _ => {}
         }
-        if !s.fixed_point_converged && s.path == SolvePath::Clarabel {
+        if !s.fixed_point_converged && matches!(s.path, SolvePath::Clarabel | SolvePath::Primal) {
             self.not_converged += 1;
         }
         if let Some(r) = s.fast_path_refusal {
@@ -96,12 +103,13 @@ impl StepStats {
         }
         self.max_cone_violation = self.max_cone_violation.max(s.cone_violation);
         self.max_complementarity = self.max_complementarity.max(s.complementarity);
-        // The costliest path of the step: clarabel > Newton > fast path > no contact.
+        // The costliest path of the step: clarabel > primal > Newton > fast path > none.
         let rank = |p: SolvePath| match p {
             SolvePath::NoContact => 0,
             SolvePath::FastPath => 1,
             SolvePath::Newton => 2,
-            SolvePath::Clarabel => 3,
+            SolvePath::Primal => 3,
+            SolvePath::Clarabel => 4,
         };
         let path = if rank(self.solve.path) > rank(s.path) {
             self.solve.path
@@ -152,6 +160,8 @@ pub struct Workspace {
     u_free: Vec<f64>,
     lambda: Vec<f64>,
     solve: contact::solve::SolveScratch,
+    /// Scratch of the KKT audit (used only when the world audits its solves).
+    audit: contact::kkt::AuditScratch,
     /// Per body: impulse-weighted sum of its sticking contact points (m N s) and the weight.
     pivot_sum: Vec<DVec3>,
     pivot_weight: Vec<f64>,
@@ -190,6 +200,8 @@ pub struct World {
     excluding: bool,
     /// The length h of the step being taken, s.
     step_length: f64,
+    /// Whether every solve's answer is audited against the KKT conditions.
+    audit: bool,
 }
 
 /// Contact counts whose clarabel solvers a world builds up front.
@@ -254,6 +266,7 @@ impl World {
         let m = features;
         ws.solve
             .reserve(m, features.min(PREPARED_CONTACTS), &model.contact);
+        ws.audit.reserve(m);
         ws.contacts.reserve(m);
         ws.rows.reserve(m);
         ws.n_mat.reserve(9 * m * m);
@@ -273,6 +286,7 @@ impl World {
             sub_start_works: [0.0; 3],
             excluding: false,
             step_length: 0.0,
+            audit: false,
         })
     }
 
@@ -374,6 +388,12 @@ impl World {
         self.state.time = t0 + h;
         self.state.step = step + 1;
         Ok(&self.stats)
+    }
+
+    /// Audits every contact solve's answer from now on: its exact-Coulomb KKT residual reaches
+    /// [`StepStats::max_kkt_residual`]. Off by default (it costs a Delassus product a solve).
+    pub fn set_kkt_audit(&mut self, on: bool) {
+        self.audit = on;
     }
 
     /// Runs `steps` steps of `h` seconds, stopping at the first error.
@@ -673,6 +693,17 @@ impl World {
         })?;
         if !ws.contacts.is_empty() {
             self.stats.add_solve(&solve, &ws.contacts);
+            if self.audit {
+                let residual = contact::kkt::relative_residual(
+                    &ws.n_mat,
+                    &ws.r,
+                    &ws.contacts,
+                    self.model.contact.regularization,
+                    &ws.lambda,
+                    &mut ws.audit,
+                );
+                self.stats.max_kkt_residual = self.stats.max_kkt_residual.max(residual);
+            }
             self.step_impulse += ws.lambda.iter().step_by(3).sum::<f64>();
         }
         Ok(())

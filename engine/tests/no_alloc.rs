@@ -57,11 +57,11 @@ static GLOBAL: Counting = Counting;
 /// Runs the driven-mass scene with `params` (4000 warm-up steps of 1 ms, 1500 counted, then
 /// the same at 1/60 s) and returns the steps per costliest solve path, the QP solves, and the
 /// allocations outside clarabel's timers.
-fn count(params: ContactParams, steps: &[f64]) -> ([usize; 4], usize, usize) {
+fn count(params: ContactParams, steps: &[f64]) -> ([usize; 5], usize, usize) {
     let scene = scenes::DrivenMassScene::default().build().unwrap();
     let model = Arc::new((*scene.model).clone().with_contact_params(params));
     let mut world = World::new(model, scene.state).unwrap();
-    let mut paths = [0usize; 4];
+    let mut paths = [0usize; 5];
     let mut qp_solves = 0;
     OTHER.store(0, Ordering::SeqCst);
     for &h in steps {
@@ -83,8 +83,8 @@ const BOTH: &[f64] = &[1e-3, 1.0 / 60.0];
 
 #[test]
 fn step_does_not_allocate_after_warm_up() {
-    // Every path: the default solve (no contact, fast path, Newton), Newton alone, clarabel
-    // alone; at 1 ms and at 1/60 s (impacts localised inside steps). Clarabel alone runs at
+    // Every path: the default solve (no contact, fast path, Newton), Newton alone, the primal
+    // lagged cone alone, clarabel alone; at 1 ms and at 1/60 s (impacts localised inside steps). Clarabel alone runs at
     // 1 ms only: at 1/60 s it stops with InsufficientProgress on some 8-contact problems,
     // which the default solve never gives it alone (it keeps Newton's iterate then).
     let default = ContactParams::default();
@@ -100,10 +100,21 @@ fn step_does_not_allocate_after_warm_up() {
             BOTH,
         ),
         (
+            "primal",
+            ContactParams {
+                fast_path: false,
+                newton: false,
+                ..default.clone()
+            },
+            SolvePath::Primal,
+            BOTH,
+        ),
+        (
             "clarabel",
             ContactParams {
                 fast_path: false,
                 newton: false,
+                primal: false,
                 ..default
             },
             SolvePath::Clarabel,

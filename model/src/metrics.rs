@@ -81,8 +81,12 @@ pub struct Summary {
     pub clarabel_fraction: f64,
     /// Fraction of steps whose costliest solve was the semismooth Newton iteration.
     pub newton_fraction: f64,
+    /// Fraction of steps whose costliest solve was the primal lagged-cone solver.
+    pub primal_fraction: f64,
     /// Contact solves in the rollout (a step solves once per sub-step, more at impacts).
     pub solves: u64,
+    /// Of those, solves that the primal lagged-cone solver finished.
+    pub primal_solves: u64,
     /// Of those, solves that needed clarabel.
     pub clarabel_solves: u64,
     /// Steps with a contact solve that did not converge (a lagged-cone fixed point stopped
@@ -123,6 +127,8 @@ pub struct Metrics {
     fast: u64,
     clarabel: u64,
     newton: u64,
+    primal: u64,
+    primal_solves: u64,
     solves: u64,
     clarabel_solves: u64,
     not_converged: u64,
@@ -170,6 +176,8 @@ impl Metrics {
             fast: 0,
             clarabel: 0,
             newton: 0,
+            primal: 0,
+            primal_solves: 0,
             solves: 0,
             clarabel_solves: 0,
             not_converged: 0,
@@ -195,11 +203,13 @@ impl Metrics {
         match stats.solve.path {
             polyroll_engine::SolvePath::FastPath => self.fast += 1,
             polyroll_engine::SolvePath::Newton => self.newton += 1,
+            polyroll_engine::SolvePath::Primal => self.primal += 1,
             polyroll_engine::SolvePath::Clarabel => self.clarabel += 1,
             polyroll_engine::SolvePath::NoContact => {}
         }
         self.solves += u64::from(stats.solves);
         self.clarabel_solves += u64::from(stats.clarabel_solves);
+        self.primal_solves += u64::from(stats.primal_solves);
         self.not_converged += u64::from(stats.not_converged > 0);
         self.max_cone = self.max_cone.max(stats.max_cone_violation);
         self.max_complementarity = self.max_complementarity.max(stats.max_complementarity);
@@ -385,7 +395,9 @@ impl Metrics {
             fast_path_fraction: self.fast as f64 / steps,
             clarabel_fraction: self.clarabel as f64 / steps,
             newton_fraction: self.newton as f64 / steps,
+            primal_fraction: self.primal as f64 / steps,
             solves: self.solves,
+            primal_solves: self.primal_solves,
             clarabel_solves: self.clarabel_solves,
             solver_not_converged_steps: self.not_converged,
             max_cone_violation: self.max_cone,

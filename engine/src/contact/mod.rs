@@ -1,7 +1,9 @@
 //! Contact: detection of contact points, assembly of the Delassus operator, and the impulse
-//! solve. The cone complementarity problem is solved with the lagged-cone fixed point of conic
-//! QPs in clarabel ([`conic`]), after a fast path that guesses the sticking active set and
-//! solves a small linear system with faer ([`fast_path`]). `clarabel` appears only here.
+//! solve. The cone complementarity problem is solved by a fast path that guesses the active set
+//! and solves a small linear system ([`fast_path`]), else a semismooth Newton iteration
+//! ([`newton`]), else the lagged-cone fixed point of convex QPs ([`lagged`]) solved by Newton in
+//! the primal velocities ([`primal`]), with clarabel ([`conic`]) as the reference and the last
+//! fallback. [`kkt`] audits any answer. `clarabel` appears only here.
 //!
 //! Symbols (per contact i, 3 rows: normal n, tangents t1, t2):
 //! - J: contact Jacobian, u = J v (contact-frame relative velocity, m/s);
@@ -14,7 +16,10 @@ pub(crate) mod conic;
 pub(crate) mod dense;
 pub(crate) mod detect;
 pub(crate) mod fast_path;
+pub(crate) mod kkt;
+pub(crate) mod lagged;
 pub(crate) mod newton;
+pub(crate) mod primal;
 pub(crate) mod solve;
 
 use crate::error::{BuildError, check};
@@ -79,6 +84,8 @@ pub struct ContactParams {
     pub fast_path: bool,
     /// Try the semismooth Newton iteration when the fast path's guess is refused.
     pub newton: bool,
+    /// Try the lagged-cone fixed point with primal Newton QPs before clarabel.
+    pub primal: bool,
     /// Clarabel's gap and feasibility tolerances (relative, on the scaled problem); > 0.
     pub solver_tolerance: f64,
     /// Clarabel's iteration limit; >= 1.
@@ -96,6 +103,7 @@ impl Default for ContactParams {
             max_fixed_point_iterations: 25,
             fast_path: true,
             newton: true,
+            primal: true,
             solver_tolerance: 1e-9,
             solver_max_iterations: 100,
         }
@@ -203,6 +211,8 @@ pub enum SolvePath {
     FastPath,
     /// The semismooth Newton iteration converged from the fast path's last guess.
     Newton,
+    /// The lagged-cone fixed point with its QPs solved by Newton in the primal velocities.
+    Primal,
     /// Clarabel solved the lagged-cone QPs.
     Clarabel,
 }
@@ -279,11 +289,13 @@ pub struct SolveStats {
     pub fast_path_refusal: Option<Refusal>,
     /// Semismooth Newton steps taken.
     pub newton_iterations: u32,
-    /// Lagged-cone iterations (clarabel solves).
+    /// Lagged-cone iterations (QPs solved, by the primal Newton solver or clarabel).
     pub fixed_point_iterations: u32,
-    /// Whether the lagged-cone iteration met its tolerance.
+    /// Whether the answer is a fixed point of the lagged cone to its tolerance (always, for
+    /// the fast path and Newton, whose answers are exact Coulomb).
     pub fixed_point_converged: bool,
-    /// Total interior-point iterations over the clarabel solves.
+    /// Inner iterations summed over those QPs (primal Newton steps, or interior-point
+    /// iterations).
     pub qp_iterations: u32,
     /// Largest relative change of the normal impulses in the last lagged-cone iteration.
     pub fixed_point_residual: f64,

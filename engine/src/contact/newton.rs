@@ -61,7 +61,7 @@ pub(crate) struct NewtonResult {
 }
 
 /// w = W lambda + r, W = N + R (R = eps diag N).
-fn velocity(n_mat: &[f64], r: &[f64], eps: f64, lambda: &[f64], w: &mut Vec<f64>) {
+pub(crate) fn velocity(n_mat: &[f64], r: &[f64], eps: f64, lambda: &[f64], w: &mut Vec<f64>) {
     let dim = r.len();
     w.clear();
     w.extend_from_slice(r);
@@ -79,7 +79,13 @@ fn velocity(n_mat: &[f64], r: &[f64], eps: f64, lambda: &[f64], w: &mut Vec<f64>
 
 /// F(lambda) given w; returns max_i |F_i| / rho_i, the residual as a velocity (m/s): F_n =
 /// rho w_n on an active contact.
-fn residual(contacts: &[Contact], rho: &[f64], lambda: &[f64], w: &[f64], f: &mut Vec<f64>) -> f64 {
+pub(crate) fn residual(
+    contacts: &[Contact],
+    rho: &[f64],
+    lambda: &[f64],
+    w: &[f64],
+    f: &mut Vec<f64>,
+) -> f64 {
     f.clear();
     let mut norm = 0.0f64;
     for (i, c) in contacts.iter().enumerate() {

@@ -6,14 +6,18 @@
 //! 3. Otherwise the semismooth Newton iteration ([`super::newton`]) from the fast path's last
 //!    guess, projected on the cones: accepted when the Alart-Curnier residual meets the
 //!    tolerance (it is zero exactly at the Coulomb solution).
-//! 4. Otherwise the lagged-cone fixed point in clarabel ([`super::conic`]), started from the
-//!    previous step's normal impulses (or the fast path's estimate for new contacts). Should
+//! 4. Otherwise the lagged-cone fixed point ([`super::lagged`]) with each QP solved by Newton
+//!    in the primal velocities ([`super::primal`]): globally convergent, from Newton's iterate.
+//! 5. Otherwise the same fixed point in clarabel ([`super::conic`]), the reference, started from
+//!    the previous step's normal impulses (or the fast path's estimate for new contacts). Should
 //!    clarabel fail too, the Newton iterate with the smaller residual is kept and the solve is
 //!    reported as not converged (a counted warning, not an abort).
 
 use super::conic::{ConicResult, ConicSolver};
 use super::fast_path::{self, FastPathScratch, Guess};
+use super::lagged::{self, LaggedScratch};
 use super::newton::{self, NewtonScratch};
+use super::primal::{PrimalQp, PrimalScratch};
 use super::{Contact, ContactParams, QpStatus, SolvePath, SolveStats};
 use crate::state::ContactMemory;
 
@@ -25,6 +29,9 @@ pub(crate) struct SolveScratch {
     /// The Newton iterate, kept while clarabel runs.
     newton_lambda: Vec<f64>,
     pub conic: ConicSolver,
+    pub primal: PrimalScratch,
+    lagged: LaggedScratch,
+    friction: Vec<f64>,
     pub lambda_n_guess: Vec<f64>,
     pub warm: Vec<Option<[f64; 3]>>,
     /// Contacts given to the QP, and the reduced problem.
@@ -45,6 +52,9 @@ impl SolveScratch {
         self.newton.reserve(m);
         self.newton_lambda.reserve(3 * m);
         self.conic.prepare(prepared, params);
+        self.primal.reserve(m);
+        self.lagged.reserve(m);
+        self.friction.reserve(m);
         self.lambda_n_guess.reserve(m);
         self.warm.reserve(m);
         self.included.reserve(m);
@@ -172,7 +182,9 @@ pub(crate) fn solve(
         stats.fast_path_refusal = res.refusal;
         fast_tried = true;
         if res.accepted {
+            // A KKT point of the QP at its own bound: a fixed point of the lagged cone.
             stats.path = SolvePath::FastPath;
+            stats.fixed_point_converged = true;
             finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
             return Ok(stats);
         }
@@ -180,20 +192,7 @@ pub(crate) fn solve(
     scratch.newton_lambda.clear();
     if params.newton {
         // Start from the fast path's last guess (or the warm start), inside the cones.
-        for (i, c) in contacts.iter().enumerate() {
-            let k = 3 * i;
-            if !fast_tried || !lambda[k..k + 3].iter().all(|l| l.is_finite()) {
-                lambda[k..k + 3].copy_from_slice(&scratch.warm[i].unwrap_or([0.0; 3]));
-            }
-            lambda[k] = lambda[k].max(0.0);
-            let lt = lambda[k + 1].hypot(lambda[k + 2]);
-            let bound = c.friction * lambda[k];
-            if lt > bound {
-                let f = if lt > 0.0 { bound / lt } else { 0.0 };
-                lambda[k + 1] *= f;
-                lambda[k + 2] *= f;
-            }
-        }
+        start_in_cones(contacts, &scratch.warm, fast_tried, lambda);
         let res = newton::solve(
             n_mat,
             r,
@@ -243,6 +242,47 @@ pub(crate) fn solve(
                 }
                 lambda.copy_from_slice(&scratch.newton_lambda);
             }
+        }
+    }
+    if params.primal {
+        // The lagged-cone fixed point with primal Newton QPs, from Newton's iterate (the
+        // nearest to the solution) or else the fast path's guess or the warm start.
+        if scratch.newton_lambda.len() == 3 * m {
+            lambda.copy_from_slice(&scratch.newton_lambda);
+        }
+        start_in_cones(contacts, &scratch.warm, fast_tried, lambda);
+        scratch.friction.clear();
+        scratch.friction.extend(contacts.iter().map(|c| c.friction));
+        scratch.lambda_n_guess.clear();
+        scratch.lambda_n_guess.extend((0..m).map(|i| lambda[3 * i]));
+        scratch
+            .primal
+            .prepare(n_mat, r, params.regularization, lambda);
+        let dim = r.len();
+        let d_mean = (0..dim).map(|i| n_mat[i * dim + i]).sum::<f64>() / dim as f64;
+        let unit = r.iter().fold(0.0f64, |a, b| a.max(b.abs())) / d_mean;
+        let res = lagged::fixed_point(
+            &mut PrimalQp {
+                scratch: &mut scratch.primal,
+            },
+            &scratch.friction,
+            &scratch.lambda_n_guess,
+            unit,
+            params,
+            &mut scratch.lagged,
+            lambda,
+        );
+        stats.fixed_point_iterations += res.fixed_point_iterations;
+        stats.qp_iterations += res.qp_iterations;
+        stats.fixed_point_residual = res.residual;
+        if res.converged {
+            stats.path = SolvePath::Primal;
+            stats.fixed_point_converged = true;
+            finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
+            return Ok(stats);
+        }
+        if scratch.newton_lambda.len() == 3 * m {
+            lambda.copy_from_slice(&scratch.newton_lambda);
         }
     }
     // Initial guess of the normal impulses, and the contacts given to the QP: those that pushed
@@ -352,6 +392,31 @@ pub(crate) fn solve(
     debug_assert_ne!(stats.status, QpStatus::NotRun);
     finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
     Ok(stats)
+}
+
+/// Writes a start inside the friction cones to `lambda`: its own value (the fast path's last
+/// guess) when `fast_tried` left it finite, else the warm start, with lambda_n >= 0 and the
+/// friction scaled onto mu lambda_n.
+fn start_in_cones(
+    contacts: &[Contact],
+    warm: &[Option<[f64; 3]>],
+    fast_tried: bool,
+    lambda: &mut [f64],
+) {
+    for (i, c) in contacts.iter().enumerate() {
+        let k = 3 * i;
+        if !fast_tried || !lambda[k..k + 3].iter().all(|l| l.is_finite()) {
+            lambda[k..k + 3].copy_from_slice(&warm[i].unwrap_or([0.0; 3]));
+        }
+        lambda[k] = lambda[k].max(0.0);
+        let lt = lambda[k + 1].hypot(lambda[k + 2]);
+        let bound = c.friction * lambda[k];
+        if lt > bound {
+            let f = if lt > 0.0 { bound / lt } else { 0.0 };
+            lambda[k + 1] *= f;
+            lambda[k + 2] *= f;
+        }
+    }
 }
 
 /// Residuals of the solution: cone violation, complementarity, active count.
