@@ -1,8 +1,9 @@
 //! The README's rollout tables are what the binary prints: every cell of "What the report's
-//! designs really do" (seed-octagon-table4) and of the octagon gait's table (octagon-rolling) is
+//! designs really do" (seed-octagon-table4) and of the octagon and icosahedron gaits' tables is
 //! recomputed from `polyroll simulate --json` for its mu and h and compared as the README writes
-//! it. A change of the engine that moves these figures fails here until the README is updated
-//! (with the command each table names).
+//! it, and so is the sentence on the octagon gait with its drive fixed in the frame. A change of
+//! the engine that moves these figures fails here until the README is regenerated:
+//!     cargo test --release --test readme_figures -- --ignored
 
 mod common;
 
@@ -32,17 +33,18 @@ fn table_after(text: &str, heading: &str) -> Vec<Vec<String>> {
 }
 
 fn summary(preset: &str, mu: &str, h: &str) -> serde_json::Value {
+    summary_with(preset, mu, h, &[])
+}
+
+fn summary_with(preset: &str, mu: &str, h: &str, extra: &[&str]) -> serde_json::Value {
     let dt = if h == "1 ms" { "0.001" } else { "1/60" };
-    let (code, out, err) = polyroll(&[
-        "simulate",
-        "--preset",
-        preset,
-        "--set",
-        &format!("ground.friction={mu}"),
-        "--dt",
-        dt,
-        "--json",
-    ]);
+    let friction = format!("ground.friction={mu}");
+    let mut args = vec![
+        "simulate", "--preset", preset, "--set", &friction, "--dt", dt,
+    ];
+    args.extend_from_slice(extra);
+    args.push("--json");
+    let (code, out, err) = polyroll(&args);
     assert_eq!(code, 0, "{err}");
     serde_json::from_str(&out).unwrap()
 }
@@ -75,6 +77,166 @@ fn octagon_gait_cells(mu: &str, h: &str) -> Vec<String> {
     ]
 }
 
+/// The cells an icosahedron-gait row (mu, h) must show from column 2 on.
+fn icosahedron_gait_cells(mu: &str, h: &str) -> Vec<String> {
+    let s = summary("icosahedron-rolling", mu, h);
+    let f = |k: &str| s[k].as_f64().unwrap();
+    vec![
+        format!("{}", f("face_changes")),
+        format!("{:+}", f("faces_net")),
+        format!("{:.2} m", s["displacement_m"][0].as_f64().unwrap()),
+        format!("{}", f("hops_above_1cm")),
+        format!("{:.1} mm", 1000.0 * f("max_clearance_m")),
+        yes_no(&s).to_string(),
+    ]
+}
+
+/// The octagon gait with its drive fixed in the frame's axes, as the README's sentence says it.
+fn frame_reference_sentence() -> String {
+    let s = summary_with(
+        "octagon-rolling",
+        "0.5",
+        "1 ms",
+        &["--set", "drive.reference=frame"],
+    );
+    let hops = s["hops_above_1cm"].as_f64().unwrap();
+    format!(
+        "it makes {} net faces with {} hop{} above 1 cm and the mass{}",
+        s["faces_net"].as_f64().unwrap(),
+        hops,
+        if hops == 1.0 { "" } else { "s" },
+        if s["mass_contained"].as_bool().unwrap() {
+            " inside the frame"
+        } else {
+            " leaving the frame"
+        }
+    )
+}
+
+/// The chaotic report octagon's ranges over five frictions within +-2e-6 of mu, as the
+/// README's sentence says them (`polyroll sweep`, the command the README gives).
+fn sweep_ranges_sentence() -> String {
+    let mut parts = Vec::new();
+    let (mut f_lo, mut f_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (mu, h, dt) in [
+        (0.5, "1 ms", "0.001"),
+        (0.5, "1/60 s", "1/60"),
+        (0.7, "1 ms", "0.001"),
+        (0.7, "1/60 s", "1/60"),
+    ] {
+        let dir = common::scratch(&format!("readme-sweep-{mu}-{}", dt.replace('/', "_")));
+        std::fs::create_dir_all(&dir).unwrap();
+        let out = dir.join("out");
+        let grid = format!("ground.friction={}:{}:5", mu - 2e-6, mu + 2e-6);
+        let set = format!("sim.dt={dt}");
+        let (code, _, err) = polyroll(&[
+            "sweep",
+            "--preset",
+            "seed-octagon-table4",
+            "--set",
+            &set,
+            "--grid",
+            &grid,
+            "--metric",
+            "displacement_m_x",
+            "--metric",
+            "faces_net",
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let mut reader = csv::Reader::from_path(out.join("sweep.csv")).unwrap();
+        let header = reader.headers().unwrap().clone();
+        let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+        let (x, faces) = (col("displacement_m_x"), col("faces_net"));
+        let (mut x_lo, mut x_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for row in reader.records() {
+            let row = row.unwrap();
+            let v: f64 = row[x].parse().unwrap();
+            let n: f64 = row[faces].parse().unwrap();
+            x_lo = x_lo.min(v);
+            x_hi = x_hi.max(v);
+            f_lo = f_lo.min(n);
+            f_hi = f_hi.max(n);
+        }
+        let which = if parts.is_empty() {
+            format!("mu {mu}, {h}")
+        } else {
+            format!("{mu}, {h}")
+        };
+        parts.push(format!("{x_lo:.1} to {x_hi:.1} m ({which})"));
+    }
+    format!(
+        "{}, {}, {} and {}, the net faces {f_lo:+} to {f_hi:+}",
+        parts[0], parts[1], parts[2], parts[3]
+    )
+}
+
+/// The report's manual icosahedron over 50 s at 1/60 s, as the README's sentence says it.
+fn manual_icosahedron_sentence() -> String {
+    let s = summary_with(
+        "seed-icosahedron-manual",
+        "0.7",
+        "1/60 s",
+        &["--duration", "50"],
+    );
+    let f = |k: &str| s[k].as_f64().unwrap();
+    let d = &s["displacement_m"];
+    let moved = d[0].as_f64().unwrap().hypot(d[1].as_f64().unwrap());
+    let hops = match f("hops") as u64 {
+        0 => "without a hop".to_string(),
+        1 => format!("with one hop of {:.1} mm", 1000.0 * f("max_clearance_m")),
+        n => format!(
+            "with {n} hops, the highest {:.1} mm",
+            1000.0 * f("max_clearance_m")
+        ),
+    };
+    format!(
+        "makes {} face changes (net {:+}) and moves {moved:.2} m while rocking, {hops}",
+        f("face_changes"),
+        f("faces_net")
+    )
+}
+
+/// The README's sentences made of figures: (text before, text after, the figures' words).
+/// Compared with line breaks read as spaces; regenerated on one line.
+type Sentence = fn() -> String;
+const SENTENCES: [(&str, &str, Sentence); 3] = [
+    (
+        "(`--set drive.reference=frame`) ",
+        ". ",
+        frame_reference_sentence,
+    ),
+    (
+        "read DIR/sweep.csv)\nthe displacement spans ",
+        ": read the",
+        sweep_ranges_sentence,
+    ),
+    (
+        "icosahedron (`seed-icosahedron-manual`, 50 s at 1/60 s) ",
+        ".\n",
+        manual_icosahedron_sentence,
+    ),
+];
+
+/// Where a sentence's figures are in `text`: (start, end) byte offsets.
+fn span(text: &str, before: &str, after: &str) -> (usize, usize) {
+    let start = text
+        .find(before)
+        .unwrap_or_else(|| panic!("README has {before:?}"))
+        + before.len();
+    let end = start
+        + text[start..]
+            .find(after)
+            .unwrap_or_else(|| panic!("{before:?} ends with {after:?}"));
+    (start, end)
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
 fn yes_no(s: &serde_json::Value) -> &'static str {
     if s["mass_contained"].as_bool().unwrap() {
         "yes"
@@ -85,13 +247,18 @@ fn yes_no(s: &serde_json::Value) -> &'static str {
 
 /// The README's tables: (heading, rows expected, the cells of a row).
 type Cells = fn(&str, &str) -> Vec<String>;
-const TABLES: [(&str, usize, Cells); 2] = [
+const TABLES: [(&str, usize, Cells); 3] = [
     (
         "## What the report's designs really do",
         4,
         report_octagon_cells,
     ),
     ("**2. An octagon gait that rolls**", 4, octagon_gait_cells),
+    (
+        "**3. An icosahedron gait that rolls**",
+        4,
+        icosahedron_gait_cells,
+    ),
 ];
 
 /// A row's cells agree with `want`: equal, except the last, which must start with it.
@@ -105,6 +272,15 @@ fn agrees(row: &[String], want: &[String]) -> bool {
 #[test]
 fn the_readme_tables_are_what_simulate_prints() {
     let text = readme();
+    for (before, after, words) in SENTENCES {
+        let (a, b) = span(&text, before, after);
+        assert_eq!(
+            one_line(&text[a..b]),
+            words(),
+            "the sentence after {before:?}; regenerate with `cargo test --release --test \
+             readme_figures -- --ignored`"
+        );
+    }
     for (heading, count, cells) in TABLES {
         let rows = table_after(&text, heading);
         assert_eq!(rows.len(), count, "{heading}");
@@ -172,6 +348,10 @@ fn regenerate_readme_tables() {
             out.push_str(line);
         }
         text = format!("{}{out}{rest}", &text[..start]);
+    }
+    for (before, after, words) in SENTENCES {
+        let (a, b) = span(&text, before, after);
+        text = format!("{}{}{}", &text[..a], words(), &text[b..]);
     }
     std::fs::write(path, text).unwrap();
 }

@@ -60,7 +60,12 @@ struct ClarabelQp<'a> {
 }
 
 impl BoundedQp for ClarabelQp<'_> {
-    fn solve_bounded(&mut self, bounds: &[f64], lambda: &mut [f64]) -> Result<u32, (String, u32)> {
+    fn solve_bounded(
+        &mut self,
+        bounds: &[f64],
+        _accuracy: f64,
+        lambda: &mut [f64],
+    ) -> Result<u32, (String, u32)> {
         let m = bounds.len();
         self.b.clear();
         self.b.resize(4 * m, 0.0);

@@ -25,12 +25,23 @@ const IMPULSE_RESOLUTION: f64 = 1.0;
 /// Anderson acceleration memory (iterates kept).
 const ANDERSON_MEMORY: usize = 3;
 
+/// A QP needs to be solved only this much finer than the fixed point's last residual (an
+/// inexact fixed point: early iterates move the bounds far more than the QP's error).
+const INEXACT_FACTOR: f64 = 1e-3;
+
 /// A solver of the QP with fixed friction bounds.
 pub(crate) trait BoundedQp {
     /// Solves the QP with bounds `bounds` (N s, one per contact), writing `lambda` (N s, 3 per
-    /// contact; on entry the previous iterate, a warm start the solver may use). Returns the
-    /// inner iterations, or the failing status and its iterations.
-    fn solve_bounded(&mut self, bounds: &[f64], lambda: &mut [f64]) -> Result<u32, (String, u32)>;
+    /// contact; on entry the previous iterate, a warm start the solver may use). `accuracy` is
+    /// the relative accuracy the fixed point needs of this QP now (an iterative solver may stop
+    /// there; the last QPs ask for the solver's best). Returns the inner iterations, or the
+    /// failing status and its iterations.
+    fn solve_bounded(
+        &mut self,
+        bounds: &[f64],
+        accuracy: f64,
+        lambda: &mut [f64],
+    ) -> Result<u32, (String, u32)>;
 }
 
 /// Buffers of the fixed point, reused from step to step.
@@ -113,7 +124,16 @@ pub(crate) fn fixed_point(
                 .map(|(mu, x)| (mu * x).max(floor) * unit),
         );
         result.fixed_point_iterations += 1;
-        match qp.solve_bounded(&s.bounds, lambda) {
+        // Near the fixed point (and always for the QP whose answer is returned) the QP is
+        // solved to the solver's best; before, to INEXACT_FACTOR of the last residual.
+        let accuracy = if result.residual <= 10.0 * params.fixed_point_tolerance {
+            0.0
+        } else if result.residual.is_finite() {
+            INEXACT_FACTOR * result.residual
+        } else {
+            INEXACT_FACTOR
+        };
+        match qp.solve_bounded(&s.bounds, accuracy, lambda) {
             Ok(iterations) => result.qp_iterations += iterations,
             Err((status, iterations)) => {
                 result.qp_iterations += iterations;
@@ -146,7 +166,7 @@ pub(crate) fn fixed_point(
         }
         hist_len += 1;
         result.residual = max_f / max_g.max(IMPULSE_RESOLUTION);
-        if result.residual <= params.fixed_point_tolerance {
+        if result.residual <= params.fixed_point_tolerance && accuracy == 0.0 {
             result.converged = true;
             break;
         }

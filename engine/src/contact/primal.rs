@@ -310,8 +310,13 @@ impl PrimalQp<'_> {
 }
 
 impl BoundedQp for PrimalQp<'_> {
-    fn solve_bounded(&mut self, bounds: &[f64], lambda: &mut [f64]) -> Result<u32, (String, u32)> {
-        let tolerance = VELOCITY_TOLERANCE * self.scratch.v_scale;
+    fn solve_bounded(
+        &mut self,
+        bounds: &[f64],
+        accuracy: f64,
+        lambda: &mut [f64],
+    ) -> Result<u32, (String, u32)> {
+        let tolerance = VELOCITY_TOLERANCE.max(accuracy) * self.scratch.v_scale;
         let dim = self.scratch.dim;
         let k = self.scratch.k;
         debug_assert!(self.scratch.warm, "prepare before solving");

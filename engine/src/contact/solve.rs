@@ -103,8 +103,10 @@ const FIRST_GUESS_ATTEMPTS: u32 = 4;
 /// Most active-set guesses of the fast path from Newton's modes.
 const FAST_PATH_ATTEMPTS: u32 = 20;
 
-/// Most semismooth Newton steps before clarabel takes over.
-const NEWTON_MAX_ITERATIONS: u32 = 25;
+/// Most semismooth Newton steps before the primal lagged cone takes over: a converging
+/// iteration takes 3-5 (quadratic near the answer); one that has not converged by 10 is
+/// stalling at a kink, and the primal solver is cheaper than more of its steps.
+const NEWTON_MAX_ITERATIONS: u32 = 10;
 
 /// Newton's tolerance on the contact velocities, relative to the largest free contact
 /// velocity |r|: 1e-6, as precise as clarabel's lagged-cone fixed point (1e-6 on the normal
