@@ -107,12 +107,22 @@ pub fn box_on_incline(mass: f64, size: DVec3, slope: f64, mu: f64) -> Result<Sce
     let frame = b.add_body(
         body,
         BodyState {
-            position: normal * h.z,
             orientation: q,
-            velocity: DVec3::ZERO,
-            angular_velocity: DVec3::ZERO,
+            ..BodyState::at(normal * h.z)
         },
     )?;
+    finish(b, ground, frame, None, mu)
+}
+
+/// The scene of builder `b`: its ground, frame (touching the ground with friction `mu`, no
+/// restitution) and moving mass.
+fn finish(
+    mut b: ModelBuilder,
+    ground: BodyId,
+    frame: BodyId,
+    mass: Option<BodyId>,
+    mu: f64,
+) -> Result<Scene, BuildError> {
     b.add_contact(frame, ground, mu, 0.0)?;
     let (model, state) = b.build();
     Ok(Scene {
@@ -120,7 +130,7 @@ pub fn box_on_incline(mass: f64, size: DVec3, slope: f64, mu: f64) -> Result<Sce
         state,
         ground,
         frame,
-        mass: None,
+        mass,
     })
 }
 
@@ -141,21 +151,11 @@ pub fn prism_on_incline(
     let frame = b.add_body(
         body,
         BodyState {
-            position: q * DVec3::new(0.0, 0.0, inradius),
             orientation: q,
-            velocity: DVec3::ZERO,
-            angular_velocity: DVec3::ZERO,
+            ..BodyState::at(q * DVec3::new(0.0, 0.0, inradius))
         },
     )?;
-    b.add_contact(frame, ground, mu, 0.0)?;
-    let (model, state) = b.build();
-    Ok(Scene {
-        model: Arc::new(model),
-        state,
-        ground,
-        frame,
-        mass: None,
-    })
+    finish(b, ground, frame, None, mu)
 }
 
 /// A generic scene of the engine's moving-anchor spring, for its own tests (determinism, no
@@ -239,14 +239,6 @@ impl DrivenMassScene {
             k,
             0.0,
         )?)?;
-        b.add_contact(frame, ground, self.friction, 0.0)?;
-        let (model, state) = b.build();
-        Ok(Scene {
-            model: Arc::new(model),
-            state,
-            ground,
-            frame,
-            mass: Some(mass),
-        })
+        finish(b, ground, frame, Some(mass), self.friction)
     }
 }

@@ -67,9 +67,10 @@ fn run(h: f64, scheme: Scheme) -> (f64, f64, bool, bool) {
 
 #[test]
 fn midpoint_keeps_momentum_and_energy_at_both_steps() {
-    // Energy within 0.1 % at 1 ms and 1 % at 1/60 s; the implicit midpoint rule keeps it to
-    // its fixed point's tolerance, far inside both.
-    for (h, e_tol) in [(1e-3, 1e-3), (1.0 / 60.0, 1e-2)] {
+    // The implicit midpoint rule keeps a torque-free body's kinetic energy exactly (it is a
+    // quadratic invariant of the rule); what remains is its fixed point's tolerance and
+    // round-off, 1e-13-1e-11 over the 10 s: the check is 1e-8, whatever the step.
+    for (h, e_tol) in [(1e-3, 1e-8), (1.0 / 60.0, 1e-8)] {
         let (l_err, e_err, _, flipped) = run(h, Scheme::Midpoint);
         assert!(
             l_err <= 1e-9,
@@ -85,16 +86,26 @@ fn midpoint_keeps_momentum_and_energy_at_both_steps() {
 
 #[test]
 fn euler_keeps_momentum_and_never_gains_energy() {
-    // Backward Lie-Euler dissipates O(h |w|) per unit time: about 2.3 % in 10 s at 1 ms and
-    // 31 % at 1/60 s; it must never gain.
-    for h in [1e-3, 1.0 / 60.0] {
+    // Backward Lie-Euler never gains energy and dissipates O(h |w|^2) per unit time: its
+    // energy loss over 10 s halves with h (first order). Measured at 1 ms and 0.5 ms, the ratio
+    // of the losses must be 2 within 15 % (1 for a zeroth-order error, 4 for second order); at
+    // 1/60 s it must still never gain.
+    let mut losses = Vec::new();
+    for h in [1e-3, 5e-4, 1.0 / 60.0] {
         let (l_err, e_err, grew, flipped) = run(h, Scheme::Euler);
         assert!(
             l_err <= 1e-9,
             "h = {h}: angular momentum drifted by {l_err:e}"
         );
         assert!(!grew, "h = {h}: kinetic energy grew");
-        assert!(e_err < 0.5, "h = {h}: energy fell by {e_err:e}");
         assert!(flipped, "h = {h}: no intermediate-axis flip in 10 s");
+        losses.push(e_err);
     }
+    let order_ratio = losses[0] / losses[1];
+    assert!(
+        (order_ratio - 2.0).abs() <= 0.3,
+        "energy loss at 1 ms / at 0.5 ms = {order_ratio:.3} (losses {:.3e}, {:.3e}): not first order",
+        losses[0],
+        losses[1]
+    );
 }

@@ -55,10 +55,12 @@ fn simulated_speed(n: usize, l: f64, slope_deg: f64, dt: f64) -> f64 {
 
 #[test]
 fn passive_octagon_reaches_rimless_wheel_speed() {
-    // Within 2 % at 0.5 ms and 1 ms. The error is first order in h (each impact is resolved
-    // within one step, and contact closes speculatively): about 2.8 % at 2 ms on the gentler
-    // slope and more at 1/60 s, which is checked against a looser bound to catch regressions.
-    for (dt, tol) in [(5e-4, 0.02), (1e-3, 0.02), (1.0 / 60.0, 0.3)] {
+    // The pivot-exact midpoint step keeps the pivot phase's energy and takes exactly the
+    // plastic impact's share at each localised impact, so the steady speed is the closed form's
+    // at any step up to the impact instant's localisation tolerance: the claim (validate's
+    // tolerance, docs/validation.md) is 1 % at 0.5 ms and 1 ms and 2 % at 1/60 s. Measured:
+    // below 0.01 % and 0.02 %.
+    for (dt, tol) in [(5e-4, 0.01), (1e-3, 0.01), (1.0 / 60.0, 0.02)] {
         for slope in [6.0, 10.0] {
             let (v_exact, _) = rimless_wheel_speed(8, 0.2, f64::to_radians(slope));
             let v = simulated_speed(8, 0.2, slope, dt);

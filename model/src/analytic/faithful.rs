@@ -509,6 +509,29 @@ impl ListingKernel {
 }
 
 /// The block over the whole time grid, as the listings' column arrays.
+/// Eq. 10a as written applied to every sample's F_up (`F_up2`), and the friction needed
+/// `mu_needed = F_side ./ -F_up`, divided by the clipped `F_up2` (`over_clipped`, as
+/// `rolling_check_general` does) or by the unclipped `F_up` (as the single-value listing does).
+fn clip_and_mu_needed(
+    forces: &ListingForces,
+    f_up_max: f64,
+    over_clipped: bool,
+) -> (Vec<f64>, Vec<f64>) {
+    let clipped: Vec<f64> = forces
+        .f_up
+        .iter()
+        .map(|&f| eq10a_as_written(f, f_up_max))
+        .collect();
+    let divisor = if over_clipped { &clipped } else { &forces.f_up };
+    let mu_needed = forces
+        .f_side
+        .iter()
+        .zip(divisor)
+        .map(|(s, u)| s / -u)
+        .collect();
+    (clipped, mu_needed)
+}
+
 fn listing_forces(t: &[f64], geometry: &ListingGeometry, d: ListingDrive) -> ListingForces {
     let kernel = ListingKernel::new(geometry, d);
     let n = t.len();
@@ -685,17 +708,8 @@ pub fn single_value_with_geometry(
     let forces = listing_forces(&t, geometry, drive);
     // F_up_max = -(mm+mf)*g(1,2)*01;  F_up2 = <Eq. 10a>;  mu_needed = F_side./-F_up
     let f_up_max = -(mm + mf) * g[1] * 1.0;
-    let f_up_clipped: Vec<f64> = forces
-        .f_up
-        .iter()
-        .map(|&f| eq10a_as_written(f, f_up_max))
-        .collect();
-    let mu_needed: Vec<f64> = forces
-        .f_side
-        .iter()
-        .zip(&forces.f_up)
-        .map(|(s, u)| s / -u)
-        .collect();
+    // Quirk 3: the single-value listing divides by the unclipped F_up.
+    let (f_up_clipped, mu_needed) = clip_and_mu_needed(&forces, f_up_max, false);
 
     // %% Energy methods and equilibrium point
     let n = t.len();
@@ -974,17 +988,7 @@ pub fn rolling_check_general(genes: &[f64; 12]) -> Result<GeneralReport, ModelEr
     let drive = general_drive(&vars);
     let forces = listing_forces(&t, &geometry, drive);
     let f_up_max = -(vars.mm + vars.mf) * vars.g[1] * 0.01;
-    let f_up_clipped: Vec<f64> = forces
-        .f_up
-        .iter()
-        .map(|&f| eq10a_as_written(f, f_up_max))
-        .collect();
-    let mu_needed: Vec<f64> = forces
-        .f_side
-        .iter()
-        .zip(&f_up_clipped)
-        .map(|(s, u)| s / -u)
-        .collect();
+    let (f_up_clipped, mu_needed) = clip_and_mu_needed(&forces, f_up_max, true);
     let checks = listing_checks(&forces.mef, &forces.meb, &mu_needed, vars.mu);
     let idealness = vars.idealness / idealness::IDEALNESS_SCALE;
     let fitness = checks.work + idealness;

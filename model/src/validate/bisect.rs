@@ -2,6 +2,7 @@
 //! slope) at which a rollout's yes/no outcome changes. Every evaluation is a rollout; the closed
 //! form only places the initial bracket, whose two ends are checked in the engine first.
 
+use super::Check;
 use crate::error::ModelError;
 
 /// The result of [`bisect`].
@@ -83,6 +84,29 @@ pub fn bisect(
         outcome_at_hi,
         evaluations,
     })
+}
+
+/// The checks of a threshold found by bisection: `number` (the estimate against the closed
+/// form), noted when the outcome did not change across the bracket, then the outcomes at the
+/// bracket's lower and upper ends (`labels`), named `names.0` below the threshold and
+/// `names.1` above it.
+pub(crate) fn threshold_checks(
+    b: &Bisection,
+    number: Check,
+    names: (&str, &str),
+    labels: (String, String),
+) -> Vec<Check> {
+    let name = |above: bool| if above { names.1 } else { names.0 };
+    let number = if b.estimate.is_none() {
+        number.noted("the outcome does not change across the bracket")
+    } else {
+        number
+    };
+    vec![
+        number,
+        Check::outcome(labels.0, names.0, name(b.outcome_at_lo)),
+        Check::outcome(labels.1, names.1, name(b.outcome_at_hi)),
+    ]
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@
 //! A rollout "rolls over" once the face the frame rests on changes (the centroid passed over
 //! the edge); it "rocks back" once its spin turns negative.
 
-use super::bisect::bisect;
+use super::bisect::{bisect, threshold_checks};
 use super::closed_form::{G, RimlessWheel};
 use super::probe::Probe;
 use super::scenes::{self, Frame};
@@ -118,8 +118,7 @@ fn case(sides: usize) -> Result<Case, ModelError> {
             let b = bisect(BRACKET.0 * w_star, BRACKET.1 * w_star, steps, |w0| {
                 rolls_over(ctx, sides, w0)
             })?;
-            let name = |over: bool| if over { "rolls over" } else { "rocks back" };
-            let mut number = Check::number(
+            let number = Check::number(
                 "smallest spin about the edge that rolls it over",
                 "rad/s",
                 w_star,
@@ -127,22 +126,15 @@ fn case(sides: usize) -> Result<Case, ModelError> {
                 Tolerance::relative(0.01),
             )
             .plotted(PANEL, SERIES, sides as f64);
-            if b.estimate.is_none() {
-                number = number.noted("the outcome does not change across the bracket");
-            }
-            Ok(vec![
+            Ok(threshold_checks(
+                &b,
                 number,
-                Check::outcome(
+                ("rocks back", "rolls over"),
+                (
                     format!("outcome at {} w*", BRACKET.0),
-                    "rocks back",
-                    name(b.outcome_at_lo),
-                ),
-                Check::outcome(
                     format!("outcome at {} w*", BRACKET.1),
-                    "rolls over",
-                    name(b.outcome_at_hi),
                 ),
-            ])
+            ))
         },
     ))
 }

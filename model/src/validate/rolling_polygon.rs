@@ -19,7 +19,7 @@
 //!   outcomes 0.5 deg below (stops) and above (keeps rolling) the closed form, which an engine
 //!   that loses or gains energy fails.
 
-use super::bisect::bisect;
+use super::bisect::{bisect, threshold_checks};
 use super::closed_form::{G, RimlessWheel};
 use super::probe::Probe;
 use super::scenes::{self, Frame};
@@ -335,8 +335,7 @@ fn min_slope_case(sides: usize) -> Result<Case, ModelError> {
                 let r = roll(ctx, &c, faces, limit)?;
                 Ok(!r.turned_back && r.changes.len() >= faces)
             })?;
-            let name = |rolls: bool| if rolls { "keeps rolling" } else { "stops" };
-            let mut number = Check::number(
+            let number = Check::number(
                 "smallest slope for continuous rolling",
                 "deg",
                 gamma_min,
@@ -344,22 +343,15 @@ fn min_slope_case(sides: usize) -> Result<Case, ModelError> {
                 Tolerance::relative(0.03),
             )
             .plotted(MIN_SLOPE_PANEL, MIN_SLOPE_SERIES, sides as f64);
-            if b.estimate.is_none() {
-                number = number.noted("the outcome does not change across the bracket");
-            }
-            Ok(vec![
+            Ok(threshold_checks(
+                &b,
                 number,
-                Check::outcome(
+                ("stops", "keeps rolling"),
+                (
                     format!("outcome at {lo:.2} deg ({:.2} deg below)", gamma_min - lo),
-                    "stops",
-                    name(b.outcome_at_lo),
-                ),
-                Check::outcome(
                     format!("outcome at {hi:.2} deg ({BRACKET_DEG} deg above)"),
-                    "keeps rolling",
-                    name(b.outcome_at_hi),
                 ),
-            ])
+            ))
         },
     ))
 }
