@@ -199,10 +199,98 @@ fn manual_icosahedron_sentence() -> String {
     )
 }
 
+/// The prototype's schedule executed by its servos (result 5), as the README's sentence says it:
+/// `polyroll schedule --preset prototype-icosahedron --json` (exit 1: it is infeasible).
+fn prototype_closed_loop_sentence() -> String {
+    let (code, out, err) = polyroll(&["schedule", "--preset", "prototype-icosahedron", "--json"]);
+    assert_eq!(code, 1, "the prototype's schedule is infeasible: {err}");
+    let s: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let c = &s["closed_loop"];
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
+    let (intended, executed) = (&c["intended"], &c["executed"]);
+    let describe = |v: &serde_json::Value| {
+        if f(v, "face_changes") == 0.0 {
+            "makes none".to_string()
+        } else {
+            format!(
+                "rocks: {} face changes, {:+} net",
+                f(v, "face_changes"),
+                f(v, "faces_net")
+            )
+        }
+    };
+    let rolls = |v: &serde_json::Value| v["rolls"].as_bool().unwrap();
+    let verdict = match (rolls(intended), rolls(executed)) {
+        (false, false) => "neither version rolls",
+        (true, false) => "only the intended version rolls",
+        (false, true) => "only the executed version rolls",
+        (true, true) => "both versions roll",
+    };
+    format!(
+        "with {:.1} mm RMS error and {:.3} rad phase, and {verdict} (the intended one {}; the \
+         executed one {})",
+        1000.0 * f(c, "tracking_rms_m"),
+        f(c, "phase_lag_rad"),
+        describe(intended),
+        describe(executed)
+    )
+}
+
+/// `polyroll schedule --json` of `preset` with `extra` arguments (exit 1 when infeasible).
+fn schedule_json(preset: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["schedule", "--preset", preset];
+    args.extend_from_slice(extra);
+    args.push("--json");
+    let (code, out, err) = polyroll(&args);
+    assert!(code == 0 || code == 1, "{err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+/// The prototype schedule's speed feasibility (result 5), as the README's sentence says it.
+/// Moving Speed units are 0.111 rpm.
+fn prototype_speed_sentence() -> String {
+    let s = schedule_json("prototype-icosahedron", &[]);
+    let f = |k: &str| s[k].as_f64().unwrap();
+    let needed = f("max_speed_units_needed");
+    format!(
+        "need {needed:.0} Moving Speed units ({:.1} rpm) against a ceiling of {:.0} ({:.1} rpm); \
+         the largest feasible amplitude at {} Hz is {:.1} mm ({:.0} % of the requested {:.0} mm); \
+         a {:.1} mm pulley would make it feasible (Eq. 13 amounts to {:.1} mm)",
+        needed * 0.111,
+        f("speed_ceiling_units"),
+        f("speed_ceiling_rpm"),
+        f("frequency_hz"),
+        1000.0 * f("max_feasible_amplitude_m"),
+        100.0 * f("max_feasible_amplitude_m") / f("amplitude_m"),
+        1000.0 * f("amplitude_m"),
+        1000.0 * f("pulley_radius_needed_m"),
+        1000.0 * f("pulley_radius_m"),
+    )
+}
+
+/// The icosahedron gait's schedule with a 30 mm pulley (result 5), as the README says it.
+fn icosahedron_schedule_sentence() -> String {
+    let s = schedule_json("icosahedron-rolling", &["--pulley-radius", "0.03"]);
+    let f = |k: &str| s[k].as_f64().unwrap();
+    format!(
+        "needs {:.0} units ({}, largest feasible amplitude {:.0} mm against its {:.0} mm), and a \
+         {:.0} mm pulley would be needed",
+        f("max_speed_units_needed"),
+        if s["feasible"].as_bool().unwrap() {
+            "feasible"
+        } else {
+            "infeasible"
+        },
+        1000.0 * f("max_feasible_amplitude_m"),
+        1000.0 * f("amplitude_m"),
+        1000.0 * f("pulley_radius_needed_m"),
+    )
+}
+
 /// The README's sentences made of figures: (text before, text after, the figures' words).
 /// Compared with line breaks read as spaces; regenerated on one line.
 type Sentence = fn() -> String;
-const SENTENCES: [(&str, &str, Sentence); 3] = [
+const SENTENCES: [(&str, &str, Sentence); 6] = [
     (
         "(`--set drive.reference=frame`) ",
         ". ",
@@ -217,6 +305,21 @@ const SENTENCES: [(&str, &str, Sentence); 3] = [
         "icosahedron (`seed-icosahedron-manual`, 50 s at 1/60 s) ",
         ".\n",
         manual_icosahedron_sentence,
+    ),
+    (
+        "tracks the intended mass motion ",
+        ", as `polyroll schedule",
+        prototype_closed_loop_sentence,
+    ),
+    (
+        "as the report found. The fastest\nservos ",
+        ". Executed as",
+        prototype_speed_sentence,
+    ),
+    (
+        "with a 30 mm pulley it ",
+        "; it also needs",
+        icosahedron_schedule_sentence,
     ),
 ];
 

@@ -3,7 +3,7 @@
 //! This file owns only the byte addresses; units live in [`crate::units`]. Two-byte registers are
 //! little-endian (low byte at the address, high byte at address + 1). Registers from
 //! [`TORQUE_ENABLE`] on are RAM: they reset at power-up, so Moving Speed must be re-sent after any
-//! reconnect (source: ROBOTIS e-Manual, AX-12A control table; `reference/hardware.md`).
+//! reconnect (source: ROBOTIS e-Manual, AX-12A control table; `docs/hardware.md`).
 
 /// Model number (EEPROM, read-only, 2 bytes; 12 for the AX-12 family).
 pub const MODEL_NUMBER: u8 = 0;

@@ -3,7 +3,7 @@
 //!
 //! This file owns the CM-5 "Motion Editor" format the report's prototype was programmed with
 //! (report, "Control": "Seven of these poses may be stored per page, and a page may be played
-//! multiple times"). Facts (ROBOTIS e-Manual, RoboPlus Motion page; `reference/hardware.md`):
+//! multiple times"). Facts (ROBOTIS e-Manual, RoboPlus Motion page; `docs/hardware.md`):
 //!
 //! - servo IDs 0..=25; a motion enables a subset of them;
 //! - up to 255 pages, numbered from 1; a page holds at most 7 steps, a repeat count, a speed rate

@@ -1,7 +1,7 @@
 //! Dynamixel Protocol 1.0: instruction and status packets, encoding, parsing and bus timing.
 //!
 //! This file owns the bytes on the half-duplex TTL bus between the CM-5 (or a USB adapter) and
-//! the AX-12+ servos. Layout (ROBOTIS e-Manual, Protocol 1.0 page; `reference/hardware.md`):
+//! the AX-12+ servos. Layout (ROBOTIS e-Manual, Protocol 1.0 page; `docs/hardware.md`):
 //!
 //! ```text
 //! instruction: FF FF ID LEN INST P1..PN CHK     LEN = N + 2

@@ -5,7 +5,7 @@
 //! Every conversion validates its input and returns a [`HardwareError`] naming the field, the
 //! value and the allowed range: nothing is clamped.
 //!
-//! Facts (ROBOTIS e-Manual, AX-12A page; `reference/hardware.md`):
+//! Facts (ROBOTIS e-Manual, AX-12A page; `docs/hardware.md`):
 //! - position: 0..=1023 over 0..=300 deg, so one tick is `300/1023 = 0.29326` deg; 512 is the
 //!   centre (`150 deg * 1023/300 = 511.5`, which rounds to 512). 300..360 deg is a dead zone.
 //! - moving speed: 1..=1023, 0.111 rpm per unit (1023 = 113.55 rpm); 0 means "no speed control,

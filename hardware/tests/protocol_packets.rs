@@ -1,4 +1,4 @@
-//! Protocol 1.0 packets: the byte-exact vectors of `reference/hardware.md`, parse-back round trips
+//! Protocol 1.0 packets: the byte-exact vectors of `docs/hardware.md`, parse-back round trips
 //! of every packet type, checksum corruption, status error bits and bus timing.
 
 use polyroll_hardware::protocol::{BITS_PER_BYTE, instruction_code};

@@ -191,7 +191,7 @@ fn ceiling_at_12_v_is_about_531_units() {
 
 #[test]
 fn report_prototype_two_poses_per_cycle_at_2_25_hz_allow_about_268_units() {
-    // reference/hardware.md: two poses per cycle at the report's 2.25 Hz drive give a half-cycle
+    // docs/hardware.md: two poses per cycle at the report's 2.25 Hz drive give a half-cycle
     // of 0.222 s, which allows about 268 units (79 deg) before the 59 rpm ceiling.
     let drive_hz: f64 = 2.25;
     let half_cycle_s = 1.0 / drive_hz / 2.0;

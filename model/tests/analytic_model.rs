@@ -1,4 +1,4 @@
-//! The corrected analytical model against the closed forms of `reference/physics.md`, and the
+//! The corrected analytical model against the closed forms of `docs/physics.md`, and the
 //! faithful port against the corrected physics in consistent units.
 //!
 //! Prisms of edge l: e_x = l/2, r_i = l/(2 tan(pi/n)), R = l/(2 sin(pi/n)).
