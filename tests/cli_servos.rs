@@ -135,6 +135,7 @@ fn play_logs_every_step_follows_the_goals_and_sends_the_export_bytes() {
     // The present position moves toward the goal no faster than the emulated ceiling
     // (59 rpm x 11.1 / 12 = 54.6 rpm = 1117 ticks/s), between consecutive reads of a servo.
     let ticks_per_s = 54.575 * 6.0 / (300.0 / 1023.0);
+    const JITTER_S: f64 = 0.02;
     for id in 1..=12 {
         let mine: Vec<&Vec<f64>> = rows.iter().filter(|r| r[1] == f64::from(id)).collect();
         assert_eq!(mine.len(), 12);
@@ -143,8 +144,11 @@ fn play_logs_every_step_follows_the_goals_and_sends_the_export_bytes() {
             // later step's packet) the later one.
             let (p0, p1, g0, goal) = (w[0][3], w[1][3], w[0][2], w[1][2]);
             let dt = w[1][8] - w[0][8];
+            // The log's times are when each reply arrived at the host, the emulator moves on its
+            // own clock: up to JITTER_S of scheduling delay on a loaded 2-core machine between
+            // the two, plus 2 ticks of rounding.
             assert!(
-                (p1 - p0).abs() <= ticks_per_s * dt + 2.0,
+                (p1 - p0).abs() <= ticks_per_s * (dt + JITTER_S) + 2.0,
                 "servo {id}: {p0} -> {p1} in {dt} s"
             );
             let (lo, hi) = (p0.min(g0).min(goal) - 2.0, p0.max(g0).max(goal) + 2.0);

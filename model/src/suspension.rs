@@ -137,6 +137,20 @@ impl FaceReference {
     }
 }
 
+/// A taut string of the strings suspension at one instant.
+struct TautString {
+    /// Its anchor on the frame, world, m.
+    anchor: DVec3,
+    /// Unit direction from the mass's exit point to the anchor, world.
+    direction: DVec3,
+    /// Stretch of its spring, m (> 0).
+    stretch: f64,
+    /// Spring stiffness k_s, N/m.
+    stiffness: f64,
+    /// Tension, N (>= 0).
+    tension: f64,
+}
+
 impl Drive {
     /// Forces: (on the mass at its centre, on the frame, torque on the frame about its centre of
     /// mass), world frame, N and N m. Also the largest single spring or string force, N, and
@@ -162,7 +176,9 @@ impl Drive {
                     + if turns_with_frame {
                         f.angular_velocity.cross(arm_rest) + o * qd
                     } else {
-                        qd
+                        // World-fixed (o = identity) or heading-turned coordinates: the drive's
+                        // own velocity, turned like the rest point.
+                        o * qd
                     };
                 let on_mass =
                     -*stiffness * (m.position - rest) - *damping * (m.velocity - rest_vel);
@@ -180,66 +196,99 @@ impl Drive {
                     energy,
                 )
             }
-            Suspension::Strings {
-                anchors,
-                exits,
-                exit_radius,
-                stiffness,
-                rest_length,
-                pretension,
-                damping,
-                schedule,
-            } => {
-                let c = self.centre + q;
-                // Scheduled lengths, if any: into a stack buffer (no allocation per step for up
-                // to STACK_STRINGS strings).
-                let mut stack = [0.0f64; STACK_STRINGS];
-                let mut heap = Vec::new();
-                let scheduled: Option<&[f64]> = schedule.as_ref().map(|s| {
-                    let buffer: &mut [f64] = if anchors.len() <= STACK_STRINGS {
-                        &mut stack[..anchors.len()]
-                    } else {
-                        heap.resize(anchors.len(), 0.0);
-                        &mut heap
-                    };
-                    s.0.lengths(t, buffer);
-                    &*buffer
-                });
+            Suspension::Strings { .. } => {
                 let (mut on_mass, mut torque, mut max_t) = (DVec3::ZERO, DVec3::ZERO, 0.0f64);
                 let mut energy = 0.0;
-                for (i, (a, u)) in anchors.iter().zip(exits).enumerate() {
-                    // Servo-set string length: scheduled, or for the drive path (frame
-                    // coordinates).
-                    let string = match scheduled {
-                        Some(lengths) => lengths[i],
-                        None => {
-                            (*a - c - *u * *exit_radius).length()
-                                - rest_length
-                                - pretension / stiffness
-                        }
-                    };
-                    let aw = f.position + f.orientation * *a;
-                    let ew = m.position + f.orientation * (*u * *exit_radius);
-                    let d = aw - ew;
-                    let len = d.length();
-                    if len < 1e-12 {
-                        continue;
-                    }
-                    let dir = d / len;
-                    let stretch = len - string.max(0.0) - rest_length;
-                    let rel_speed = dir
-                        .dot(f.velocity + f.angular_velocity.cross(aw - f.position) - m.velocity);
-                    let tension = (stiffness * stretch + damping * rel_speed).max(0.0);
-                    if stretch <= 0.0 {
-                        continue;
-                    }
-                    max_t = max_t.max(tension);
-                    energy += 0.5 * stiffness * stretch * stretch;
-                    on_mass += tension * dir;
-                    torque += (aw - f.position).cross(-tension * dir);
-                }
+                self.each_taut_string(t, state, |_, taut| {
+                    max_t = max_t.max(taut.tension);
+                    energy += 0.5 * taut.stiffness * taut.stretch * taut.stretch;
+                    on_mass += taut.tension * taut.direction;
+                    torque += (taut.anchor - f.position).cross(-taut.tension * taut.direction);
+                });
                 (on_mass, -on_mass, torque, max_t, energy)
             }
+        }
+    }
+
+    /// Each string's tension at time `t` in `state`, N, into `out` (one per anchor; 0 for a
+    /// slack string). Zero-length for the spring suspensions (`out` untouched).
+    pub fn string_tensions(&self, t: f64, state: &State, out: &mut [f64]) {
+        out.iter_mut().for_each(|x| *x = 0.0);
+        self.each_taut_string(t, state, |i, taut| out[i] = taut.tension);
+    }
+
+    /// Calls `visit(i, string)` for every taut string i of a strings suspension (stretch > 0),
+    /// with the servo-set length L_i(t) from the schedule if there is one, else from the drive
+    /// path: the spring in series is stretched by s = |A_i - E_i| - L_i - L_s0 and pulls with
+    /// T = max(0, k_s s + c v) along the string, v the rate at which the anchor and the mass
+    /// centre separate along it. (The damper should act on ds/dt, which also has the servo's
+    /// -dL_i/dt and the exit point's turn with the frame: a known gap, no preset damps its
+    /// strings; `model/tests/unit_suspension.rs` keeps the ignored test that shows it.)
+    fn each_taut_string(&self, t: f64, state: &State, mut visit: impl FnMut(usize, TautString)) {
+        let Suspension::Strings {
+            anchors,
+            exits,
+            exit_radius,
+            stiffness,
+            rest_length,
+            pretension,
+            damping,
+            schedule,
+        } = &self.suspension
+        else {
+            return;
+        };
+        let f = &state.bodies[self.frame];
+        let m = &state.bodies[self.mass];
+        let (q, _) = self.ellipse.offset_and_velocity(t);
+        let c = self.centre + q;
+        // Scheduled lengths, if any: into a stack buffer (no allocation per step for up to
+        // STACK_STRINGS strings).
+        let mut stack = [0.0f64; STACK_STRINGS];
+        let mut heap = Vec::new();
+        let scheduled: Option<&[f64]> = schedule.as_ref().map(|s| {
+            let buffer: &mut [f64] = if anchors.len() <= STACK_STRINGS {
+                &mut stack[..anchors.len()]
+            } else {
+                heap.resize(anchors.len(), 0.0);
+                &mut heap
+            };
+            s.0.lengths(t, buffer);
+            &*buffer
+        });
+        for (i, (a, u)) in anchors.iter().zip(exits).enumerate() {
+            // Servo-set string length: scheduled, or for the drive path (frame coordinates).
+            let string = match scheduled {
+                Some(lengths) => lengths[i],
+                None => {
+                    (*a - c - *u * *exit_radius).length() - rest_length - pretension / stiffness
+                }
+            };
+            let aw = f.position + f.orientation * *a;
+            let ew = m.position + f.orientation * (*u * *exit_radius);
+            let d = aw - ew;
+            let len = d.length();
+            if len < 1e-12 {
+                continue;
+            }
+            let dir = d / len;
+            let stretch = len - string.max(0.0) - rest_length;
+            let rel_speed =
+                dir.dot(f.velocity + f.angular_velocity.cross(aw - f.position) - m.velocity);
+            let tension = (stiffness * stretch + damping * rel_speed).max(0.0);
+            if stretch <= 0.0 {
+                continue;
+            }
+            visit(
+                i,
+                TautString {
+                    anchor: aw,
+                    direction: dir,
+                    stretch,
+                    stiffness: *stiffness,
+                    tension,
+                },
+            );
         }
     }
 
