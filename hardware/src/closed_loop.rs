@@ -33,10 +33,12 @@ use polyroll_model::suspension::{StringLengths, StringSchedule, Suspension};
 use polyroll_model::{Robot, Summary};
 use serde::Serialize;
 
+use crate::cosim::{CoSimReport, co_simulate};
 use crate::error::HardwareError;
 use crate::kinematics::StringGeometry;
 use crate::playback::ServoPlayback;
 use crate::schedule::Schedule;
+use crate::servo_model::ControlSettings;
 use crate::tracking::Tracking;
 
 /// Drive periods skipped after the schedule's first step before comparing.
@@ -68,7 +70,8 @@ pub struct RunOutcome {
 pub const ROLLS_MIN_NET_FACES_PER_30S: f64 = 10.0;
 
 impl RunOutcome {
-    fn of(summary: &Summary) -> Self {
+    /// The outcome of a rollout with `summary`.
+    pub fn of(summary: &Summary) -> Self {
         Self {
             faces_net: summary.faces_net,
             face_changes: summary.face_changes,
@@ -125,6 +128,9 @@ pub struct ClosedLoopReport {
     pub pulley_torque_nm: f64,
     /// ROBOTIS' recommended maximum load at the supply voltage, N m.
     pub recommended_torque_nm: f64,
+    /// The two-way co-simulation: the servo model moving each horn under its string's
+    /// tension ([`crate::cosim`]), with the schedule's servo and default compliance.
+    pub cosim: CoSimReport,
 }
 
 /// `robot` with its strings' lengths supplied by `lengths` instead of the drive: the same
@@ -240,6 +246,13 @@ pub fn closed_loop_check(
             string_count += 1;
         }
     }
+    let cosim = co_simulate(
+        robot,
+        schedule,
+        &schedule.options().servo,
+        ControlSettings::default(),
+        None,
+    )?;
     let executed_outcome = RunOutcome::of(&executed.summary);
     let servo = &schedule.options().servo;
     Ok(ClosedLoopReport {
@@ -260,6 +273,7 @@ pub fn closed_loop_check(
         pulley_torque_nm: executed_outcome.max_string_tension_n
             * schedule.tick_map().mapping().effective_pulley_radius_m(),
         recommended_torque_nm: servo.recommended_max_load_nm(),
+        cosim,
         executed: executed_outcome,
     })
 }

@@ -23,6 +23,7 @@
 //! | [`playback`] | [`ServoPlayback`]: string lengths as speed-limited, quantised servos make them |
 //! | [`tracking`] | [`Tracking`]: RMS, offset, phase lag and amplitude ratio of two mass motions |
 //! | [`closed_loop`] | the `strings` model driven by the playback against the intended drive |
+//! | [`cosim`] | the two-way co-simulation: horns moved by the servo model under the strings' tension |
 //! | [`report`] | [`ScheduleReport`]: everything `polyroll schedule` prints |
 //!
 //! From a robot to commands: [`StringGeometry::from_robot`] and [`DrivePath::from_robot`] give
@@ -99,6 +100,7 @@
 pub mod bus;
 pub mod closed_loop;
 pub mod control_table;
+pub mod cosim;
 pub mod drive_path;
 pub mod emulator;
 pub mod error;
@@ -121,6 +123,7 @@ pub mod tracking;
 pub mod units;
 
 pub use closed_loop::{ClosedLoopReport, RunOutcome, closed_loop_check, robot_with_string_lengths};
+pub use cosim::{CoSimReport, co_simulate};
 pub use drive_path::DrivePath;
 pub use error::HardwareError;
 pub use export_csv::{CsvSchedule, parse_schedule_csv, schedule_to_csv};

@@ -79,6 +79,9 @@ pub struct ScheduleReport {
     pub tracking_rms_m: Option<f64>,
     /// The closed-loop check, if run.
     pub closed_loop: Option<ClosedLoopReport>,
+    /// Taut strings that went slack in the co-simulation (see [`crate::cosim`]); `None` if the
+    /// closed loop was not run.
+    pub slack_events: Option<u64>,
     /// Why the closed-loop check was not run, if it was not.
     pub closed_loop_note: Option<String>,
     /// The `.mtn` timing, if the step time fits the format.
@@ -152,6 +155,7 @@ impl ScheduleReport {
             pulley_radius_needed_m: pulley.radius_m,
             pulley_limited_by: pulley.limited_by,
             tracking_rms_m: closed.as_ref().map(|c| c.tracking_rms_m),
+            slack_events: closed.as_ref().map(|c| c.cosim.slack_events),
             closed_loop: closed,
             closed_loop_note: note,
             mtn,
@@ -309,6 +313,21 @@ impl ScheduleReport {
                         run.max_string_tension_n
                     ));
                 }
+                let co = &c.cosim;
+                out.push(format!(
+                    "  co-simulated (servo model under the strings' load): faces net {:+}, face \
+                     changes {}, rolls {}, slack events {}, stalled {} / speed-capped {} of {} \
+                     servo-steps, largest goal error {:.1} ticks, largest load {:.3} N m",
+                    co.outcome.faces_net,
+                    co.outcome.face_changes,
+                    if co.outcome.rolls { "yes" } else { "no" },
+                    co.slack_events,
+                    co.stalled_servo_steps,
+                    co.speed_limited_servo_steps,
+                    co.servo_steps,
+                    co.max_goal_error_ticks,
+                    co.max_load_torque_nm
+                ));
                 out.push(format!(
                     "  pulley torque {:.3} N m (recommended max {:.3} N m)",
                     c.pulley_torque_nm, c.recommended_torque_nm

@@ -114,6 +114,12 @@ impl ServoModel {
         })
     }
 
+    /// Writes the Moving Speed register (0..=1023 units; 0: no speed limit), as each command
+    /// of a schedule does.
+    pub fn set_moving_speed(&mut self, units: u16) {
+        self.settings.moving_speed = units.min(1023);
+    }
+
     /// The horn's position, in ticks (continuous).
     pub fn position_ticks(&self) -> f64 {
         self.theta_ticks

@@ -6,8 +6,8 @@ use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use polyroll_model::Config;
 use polyroll_optimize::objectives::{
-    AnalyticObjective, ConfigGene, SimObjective, SimScore, check_genes, default_sim_genes,
-    parse_genes,
+    AnalyticObjective, ConfigGene, PrototypeHardware, SimObjective, SimScore, check_genes,
+    default_prototype_genes, default_sim_genes, parse_genes,
 };
 use polyroll_optimize::{
     Budget, Checkpoint, CmaesParams, FgaParams, GRID4_MAX_GENES, GaParams, Grid4Params,
@@ -26,6 +26,11 @@ pub enum ObjectiveKind {
     Sim,
     /// The `sim` fitness's worst case over the config's `[robust]` scenarios.
     Robust,
+    /// The prototype with its servos in the loop: the schedule built from the drive (4 poses a
+    /// cycle, AX-12+ at 11.1 V) executed by the servo model under the strings' load, worst case
+    /// over `[robust]`, minus 20 per unit of relative excess over 90 % of each limit (speed,
+    /// load torque, string travel). Needs mass.suspension = "strings".
+    Prototype,
 }
 
 /// Which optimizer runs.
@@ -320,11 +325,26 @@ fn build_problem(args: &OptimizeArgs) -> anyhow::Result<Problem> {
     let base: Config = args.source.load()?;
     let genes: Vec<ConfigGene> = match &args.genes {
         Some(text) => parse_genes(text).map_err(anyhow::Error::msg)?,
+        None if args.objective_kind() == ObjectiveKind::Prototype => default_prototype_genes(),
         None => default_sim_genes(),
     };
     check_genes(&base, &genes).map_err(anyhow::Error::msg)?;
     let score = match args.objective_kind() {
         ObjectiveKind::Robust => SimScore::Robust(base.robust.clone().unwrap_or_default()),
+        ObjectiveKind::Prototype => {
+            let suspension = base.mass.as_ref().map(|m| m.suspension.as_str());
+            if suspension != Some("strings") {
+                bail!(
+                    "--objective prototype: mass.suspension is {:?}, it must be \"strings\" \
+                     (the servos drive strings; try --preset prototype-icosahedron)",
+                    suspension.unwrap_or("none")
+                );
+            }
+            SimScore::Prototype(
+                base.robust.clone().unwrap_or_default(),
+                PrototypeHardware::default(),
+            )
+        }
         _ => SimScore::Nominal,
     };
     Ok(Problem::Sim(Box::new(SimObjective::new(

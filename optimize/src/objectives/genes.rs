@@ -132,6 +132,17 @@ fn parse_gene_list(text: &str) -> Result<Vec<ConfigGene>, String> {
         .collect()
 }
 
+/// Default genes of the `prototype` objective: the drive, in the prototype's range (its 12
+/// strings give 0.09 m of travel through Eq. 13, so the ellipse's radii stay within 0.04 m and
+/// its centre within 0.03 m of the centroid; the strings' damper is left as configured).
+pub fn default_prototype_genes() -> Vec<ConfigGene> {
+    parse_genes(
+        "drive.omega=4:15,drive.r1=0:0.04,drive.r2=-0.04:0.04,drive.phi=-0.8:0.8,\
+         drive.offset_x=-0.03:0.03,drive.offset_z=-0.03:0.03",
+    )
+    .expect("valid default genes")
+}
+
 /// Default genes of the `sim` objective: the drive, and the suspension's damping.
 pub fn default_sim_genes() -> Vec<ConfigGene> {
     parse_genes(

@@ -7,5 +7,10 @@ mod genes;
 mod sim;
 
 pub use analytic::AnalyticObjective;
-pub use genes::{ConfigGene, GENE_PATHS, check_genes, default_sim_genes, parse_genes};
-pub use sim::{SimObjective, SimScore};
+pub use genes::{
+    ConfigGene, GENE_PATHS, check_genes, default_prototype_genes, default_sim_genes, parse_genes,
+};
+pub use sim::{
+    PROTOTYPE_MARGIN, PROTOTYPE_PENALTY, PrototypeHardware, SimObjective, SimScore,
+    prototype_fitness, scenarios,
+};

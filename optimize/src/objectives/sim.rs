@@ -1,10 +1,18 @@
-//! The `sim` and `robust` objectives: the project's rolling fitness of a rollout (net faces per
-//! minute forward, times one minus the slip ratio, minus 5 per hop above 1 cm per minute; -20
-//! if the mass leaves the frame), for one configuration or as the worst case over the
-//! `[robust]` scenarios (every friction x step x moving-mass scale x frame-mass scale).
+//! The `sim`, `robust` and `prototype` objectives: the project's rolling fitness of a rollout
+//! (net faces per minute forward, times one minus the slip ratio, minus 5 per hop above 1 cm per
+//! minute; -20 if the mass leaves the frame), for one configuration or as the worst case over
+//! the `[robust]` scenarios (every friction x step x moving-mass scale x frame-mass scale); for
+//! `prototype`, of the rollout with the servos in the loop (the schedule built from the drive,
+//! executed by the servo model under the strings' load: `polyroll_hardware::cosim`), minus a
+//! penalty for every limit the schedule exceeds.
 
 use super::genes::ConfigGene;
 use crate::objective::Objective;
+use polyroll_hardware::servo::ServoSpec;
+use polyroll_hardware::servo_model::ControlSettings;
+use polyroll_hardware::{
+    DrivePath, Feasibility, Schedule, ScheduleOptions, StringGeometry, co_simulate,
+};
 use polyroll_model::config::{MassValue, RobustConfig};
 use polyroll_model::{Config, Robot, rollout};
 
@@ -15,6 +23,111 @@ pub enum SimScore {
     Nominal,
     /// The worst fitness over every scenario.
     Robust(RobustConfig),
+    /// The worst fitness over every scenario of the rollout with the servos in the loop.
+    Prototype(RobustConfig, PrototypeHardware),
+}
+
+/// The prototype's servos and schedule shape for the `prototype` score.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrototypeHardware {
+    /// K, schedule steps per drive cycle (>= 2).
+    pub steps_per_cycle: usize,
+    /// The servo (its supply voltage sets the ceilings).
+    pub servo: ServoSpec,
+}
+
+impl Default for PrototypeHardware {
+    /// Four poses a cycle on AX-12+ servos at 11.1 V.
+    fn default() -> Self {
+        Self {
+            steps_per_cycle: 4,
+            servo: ServoSpec::ax12(),
+        }
+    }
+}
+
+/// Each limit is met with this margin: the speed, torque and travel a schedule needs are
+/// compared with 90 % of what the servo and the mapping give.
+pub const PROTOTYPE_MARGIN: f64 = 0.9;
+
+/// Fitness lost per unit of relative excess over a limit (a schedule that needs 10 % more
+/// speed than the margin allows loses 2, a tenth of a disqualified run's 20).
+pub const PROTOTYPE_PENALTY: f64 = 20.0;
+
+/// Drive samples per period when measuring the string travel a drive needs.
+const TRAVEL_SAMPLES: usize = 256;
+
+/// The `prototype` fitness of `config` (mass.suspension = "strings"): the co-simulated
+/// rollout's fitness minus PROTOTYPE_PENALTY x the relative excess of the needed speed, the
+/// horns' load torque and the string travel over PROTOTYPE_MARGIN of the servo's ceiling, its
+/// recommended load (1/5 of stall) and the mapping's travel. A drive whose travel the mapping
+/// cannot hold at all has no schedule: it scores -20 minus its travel penalty.
+pub fn prototype_fitness(config: &Config, hw: &PrototypeHardware) -> Result<f64, String> {
+    let robot = Robot::build(config).map_err(|e| e.to_string())?;
+    let geometry = StringGeometry::from_robot(&robot).map_err(|e| e.to_string())?;
+    let path = DrivePath::from_robot(&robot).map_err(|e| e.to_string())?;
+    let mut options = ScheduleOptions::new(geometry.string_count()).map_err(|e| e.to_string())?;
+    options.steps_per_cycle = hw.steps_per_cycle;
+    options.servo = hw.servo;
+    let excess = |need: f64, limit: f64| (need / (PROTOTYPE_MARGIN * limit) - 1.0).max(0.0);
+    // String travel: the largest range of one anchor-to-exit length over a period.
+    let n = geometry.string_count();
+    let (mut lo, mut hi) = (vec![f64::INFINITY; n], vec![f64::NEG_INFINITY; n]);
+    let mut lengths = vec![0.0; n];
+    let period = std::f64::consts::TAU / path.omega_rad_per_s();
+    for k in 0..TRAVEL_SAMPLES {
+        let t = path.start_time_s() + period * k as f64 / TRAVEL_SAMPLES as f64;
+        geometry.lengths_m(path.mass_centre_m(t), &mut lengths);
+        for ((l, a), b) in lengths.iter().zip(&mut lo).zip(&mut hi) {
+            *a = a.min(*l);
+            *b = b.max(*l);
+        }
+    }
+    let travel = lo.iter().zip(&hi).fold(0.0f64, |m, (a, b)| m.max(b - a));
+    let travel_penalty = PROTOTYPE_PENALTY * excess(travel, options.mapping.string_range_m());
+    let Ok(schedule) = Schedule::build(&geometry, &path, &options) else {
+        return Ok(-20.0 - travel_penalty.max(PROTOTYPE_PENALTY));
+    };
+    let feasibility = Feasibility::of(&schedule);
+    let speed = excess(
+        feasibility.max_speed_units_needed,
+        feasibility.speed_ceiling_units,
+    );
+    let run = co_simulate(
+        &robot,
+        &schedule,
+        &hw.servo,
+        ControlSettings::default(),
+        None,
+    )
+    .map_err(|e| e.to_string())?;
+    let torque = excess(run.max_load_torque_nm, hw.servo.recommended_max_load_nm());
+    Ok(run.fitness - PROTOTYPE_PENALTY * (speed + torque) - travel_penalty)
+}
+
+/// Every scenario of `r` applied to `config`: each friction x step x moving-mass scale x
+/// frame-mass scale, in that order.
+pub fn scenarios(config: &Config, r: &RobustConfig) -> Vec<Config> {
+    let mut out = Vec::new();
+    for &mu in &r.friction {
+        for &dt in &r.dt {
+            for &ms in &r.moving_mass_scale {
+                for &fs in &r.frame_mass_scale {
+                    let mut c = config.clone();
+                    c.ground.friction = mu;
+                    c.sim.dt = dt;
+                    if let Some(m) = c.mass.as_mut() {
+                        m.mass *= ms;
+                    }
+                    if let MassValue::Kg(m) = &mut c.frame.mass {
+                        *m *= fs;
+                    }
+                    out.push(c);
+                }
+            }
+        }
+    }
+    out
 }
 
 /// A rollout objective over genes mapped onto configuration fields.
@@ -62,28 +175,14 @@ impl Objective for SimObjective {
         let config = self.config(genes)?;
         match &self.score {
             SimScore::Nominal => Self::fitness(&config),
-            SimScore::Robust(r) => {
-                let mut worst = f64::INFINITY;
-                for &mu in &r.friction {
-                    for &dt in &r.dt {
-                        for &ms in &r.moving_mass_scale {
-                            for &fs in &r.frame_mass_scale {
-                                let mut c = config.clone();
-                                c.ground.friction = mu;
-                                c.sim.dt = dt;
-                                if let Some(m) = c.mass.as_mut() {
-                                    m.mass *= ms;
-                                }
-                                if let MassValue::Kg(m) = &mut c.frame.mass {
-                                    *m *= fs;
-                                }
-                                worst = worst.min(Self::fitness(&c)?);
-                            }
-                        }
-                    }
-                }
-                Ok(worst)
-            }
+            SimScore::Robust(r) => scenarios(&config, r)
+                .iter()
+                .try_fold(f64::INFINITY, |worst, c| Ok(worst.min(Self::fitness(c)?))),
+            SimScore::Prototype(r, hw) => scenarios(&config, r)
+                .iter()
+                .try_fold(f64::INFINITY, |worst, c| {
+                    Ok(worst.min(prototype_fitness(c, hw)?))
+                }),
         }
     }
 }
