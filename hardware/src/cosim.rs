@@ -28,13 +28,13 @@ use std::sync::{Arc, Mutex};
 
 use polyroll_model::engine::World;
 use polyroll_model::metrics::Metrics;
-use polyroll_model::suspension::{StringLengths, Suspension};
+use polyroll_model::suspension::StringLengths;
 use polyroll_model::{Robot, Summary};
 use serde::Serialize;
 
 use crate::closed_loop::{RunOutcome, robot_with_string_lengths};
 use crate::error::HardwareError;
-use crate::playback::ServoPlayback;
+use crate::playback::{ServoPlayback, string_offset_m};
 use crate::schedule::Schedule;
 use crate::servo::ServoSpec;
 use crate::servo_model::{ControlSettings, ServoModel};
@@ -102,19 +102,7 @@ pub fn co_simulate(
     mut log: Option<&mut HornLog>,
 ) -> Result<CoSimReport, HardwareError> {
     let playback = ServoPlayback::for_robot(schedule, robot)?;
-    let offset = match robot.drive.as_ref().map(|d| &d.suspension) {
-        Some(Suspension::Strings {
-            stiffness,
-            rest_length,
-            pretension,
-            ..
-        }) => rest_length + pretension / stiffness,
-        _ => {
-            return Err(HardwareError::InvalidSchedule {
-                reason: "the co-simulation needs mass.suspension = \"strings\"".into(),
-            });
-        }
-    };
+    let offset = string_offset_m(robot)?;
     let n = playback.servo_count();
     let first = playback.first_command_s();
     let mut horns = vec![0.0; n];

@@ -136,19 +136,7 @@ impl ServoPlayback {
     /// Plays `schedule` on `robot`'s strings (`mass.suspension = "strings"`) for its configured
     /// duration.
     pub fn for_robot(schedule: &Schedule, robot: &Robot) -> Result<Self, HardwareError> {
-        let offset = match robot.drive.as_ref().map(|d| &d.suspension) {
-            Some(Suspension::Strings {
-                stiffness,
-                rest_length,
-                pretension,
-                ..
-            }) => rest_length + pretension / stiffness,
-            _ => {
-                return Err(HardwareError::InvalidSchedule {
-                    reason: "the closed-loop check needs mass.suspension = \"strings\"".into(),
-                });
-            }
-        };
+        let offset = string_offset_m(robot)?;
         let geometry = StringGeometry::from_robot(robot)?;
         Self::new(schedule, &geometry, offset, robot.config.sim.duration)
     }
@@ -213,6 +201,22 @@ impl ServoPlayback {
     /// Number of servos.
     pub fn servo_count(&self) -> usize {
         self.servo_count
+    }
+}
+
+/// `L_s0 + T0 / k_s` of `robot`'s strings (m): an anchor-to-exit distance minus it is the
+/// model's servo-set string length. An error unless `mass.suspension = "strings"`.
+pub fn string_offset_m(robot: &Robot) -> Result<f64, HardwareError> {
+    match robot.drive.as_ref().map(|d| &d.suspension) {
+        Some(Suspension::Strings {
+            stiffness,
+            rest_length,
+            pretension,
+            ..
+        }) => Ok(rest_length + pretension / stiffness),
+        _ => Err(HardwareError::InvalidSchedule {
+            reason: "the closed loop needs mass.suspension = \"strings\"".into(),
+        }),
     }
 }
 

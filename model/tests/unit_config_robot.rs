@@ -5,6 +5,10 @@
 //! Tolerance 1e-12 relative for computed values (a few operations on O(1) numbers); values the
 //! presets write to 5 significant figures are compared to half a unit of their last digit.
 
+mod common;
+
+use common::{TOL, close, close_m};
+
 use glam::{DMat3, DQuat, DVec3};
 use polyroll_model::config::{InertiaValue, MassValue, SeedQuirks, from_toml_str, parse_number};
 use polyroll_model::engine::STANDARD_GRAVITY;
@@ -12,27 +16,6 @@ use polyroll_model::presets::{PRESETS, preset, preset_text};
 use polyroll_model::suspension::Suspension;
 use polyroll_model::{ModelError, Robot};
 use std::f64::consts::{PI, TAU};
-
-const TOL: f64 = 1e-12;
-
-fn close(what: &str, got: f64, want: f64) {
-    assert!(
-        (got - want).abs() <= TOL * want.abs().max(1.0),
-        "{what}: got {got:.16}, expected {want:.16}"
-    );
-}
-
-fn close_m(what: &str, got: DMat3, want: DMat3) {
-    let scale = want
-        .to_cols_array()
-        .iter()
-        .fold(0.0f64, |a, x| a.max(x.abs()));
-    let err = (got - want)
-        .to_cols_array()
-        .iter()
-        .fold(0.0f64, |a, x| a.max(x.abs()));
-    assert!(err <= TOL * scale, "{what}: got {got:?}, expected {want:?}");
-}
 
 /// The smallest complete design: an octagon with a moving mass and a drive.
 const BASE: &str = r#"

@@ -4,28 +4,16 @@
 //! Tolerance 1e-12 relative: every value is a handful of floating-point operations on O(1)
 //! numbers; the presets' numbers are exact decimal results of the listing's decoding.
 
+mod common;
+
+use common::{close, close_v};
+
 use glam::DVec3;
 use polyroll_model::Robot;
 use polyroll_model::drive::Ellipse;
 use polyroll_model::engine::STANDARD_GRAVITY;
 use polyroll_model::presets::preset;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_6, PI, TAU};
-
-const TOL: f64 = 1e-12;
-
-fn close(what: &str, got: f64, want: f64) {
-    assert!(
-        (got - want).abs() <= TOL * want.abs().max(1.0),
-        "{what}: got {got:.16}, expected {want:.16}"
-    );
-}
-
-fn close_v(what: &str, got: DVec3, want: DVec3) {
-    assert!(
-        (got - want).length() <= TOL * want.length().max(1.0),
-        "{what}: got {got:?}, expected {want:?}"
-    );
-}
 
 fn robot(name: &str, sets: &[&str]) -> Robot {
     let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

@@ -5,14 +5,16 @@
 //! Tolerances: the quantities are sums of a few hundred terms of round-off size (1e-16 relative
 //! each), so 1e-12 (relative to the magnitude compared) bounds them with a wide margin.
 
+mod common;
+
+use common::close;
+
 use glam::{DQuat, DVec3};
 use polyroll_model::config::from_toml_str;
 use polyroll_model::engine::{State, StepStats};
 use polyroll_model::metrics::{Metrics, Summary};
 use polyroll_model::{Robot, engine::STANDARD_GRAVITY};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
-
-const TOL: f64 = 1e-12;
 
 /// Octagon side l (m).
 const L: f64 = 0.25;
@@ -45,13 +47,6 @@ edge_length = 0.25
 mass = 1.0
 "#,
     )
-}
-
-fn close(what: &str, got: f64, want: f64) {
-    assert!(
-        (got - want).abs() <= TOL * want.abs().max(1.0),
-        "{what}: got {got:.16}, expected {want:.16}"
-    );
 }
 
 /// Centroid of a regular n-gon prism (side l, inradius l / (2 tan(pi/n))) that has turned by

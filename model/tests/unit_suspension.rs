@@ -5,6 +5,10 @@
 //! Tolerance 1e-12 (N, N m, J, m): the values are a few products of O(1) numbers, round-off is
 //! about 1e-16.
 
+mod common;
+
+use common::{close, close_v};
+
 use glam::{DQuat, DVec3};
 use polyroll_model::Robot;
 use polyroll_model::config::from_toml_str;
@@ -14,22 +18,6 @@ use polyroll_model::presets::preset;
 use polyroll_model::suspension::{Drive, StringLengths, StringSchedule, Suspension};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use std::sync::Arc;
-
-const TOL: f64 = 1e-12;
-
-fn close(what: &str, got: f64, want: f64) {
-    assert!(
-        (got - want).abs() <= TOL * want.abs().max(1.0),
-        "{what}: got {got:.16}, expected {want:.16}"
-    );
-}
-
-fn close_v(what: &str, got: DVec3, want: DVec3) {
-    assert!(
-        (got - want).length() <= TOL * want.length().max(1.0),
-        "{what}: got {got:?}, expected {want:?}"
-    );
-}
 
 /// An ellipse drive; `start_time` 0 unless said (so q(0) sits at phase theta0).
 fn ellipse(omega: f64, r1: f64, r2: f64, start_time: f64) -> Ellipse {

@@ -26,7 +26,14 @@ fn parts(config: &Config) -> (f64, f64) {
     options.steps_per_cycle = hw.steps_per_cycle;
     let schedule = Schedule::build(&geometry, &path, &options).unwrap();
     let need = Feasibility::of(&schedule).max_speed_units_needed;
-    let run = co_simulate(&robot, &schedule, &hw.servo, ControlSettings::default(), None).unwrap();
+    let run = co_simulate(
+        &robot,
+        &schedule,
+        &hw.servo,
+        ControlSettings::default(),
+        None,
+    )
+    .unwrap();
     (run.fitness, need)
 }
 
