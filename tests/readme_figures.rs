@@ -458,3 +458,166 @@ fn regenerate_readme_tables() {
     }
     std::fs::write(path, text).unwrap();
 }
+
+/// A validation row: (family, quantity, dt, rel_error, pass).
+type ValidationRow = (String, String, f64, f64, bool);
+
+/// `polyroll validate --out DIR`: its table (stdout) and the rows of DIR/validation.csv.
+fn validate_run() -> (String, Vec<ValidationRow>) {
+    let dir = common::scratch("readme-validate");
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("out");
+    let (code, table, err) = polyroll(&["validate", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "validate failed: {err}");
+    let mut reader = csv::Reader::from_path(out.join("validation.csv")).unwrap();
+    let header = reader.headers().unwrap().clone();
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let (family, quantity, dt, rel, pass) = (
+        col("family"),
+        col("quantity"),
+        col("dt"),
+        col("rel_error"),
+        col("pass"),
+    );
+    let rows = reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            (
+                r[family].to_string(),
+                r[quantity].to_string(),
+                r[dt].parse().unwrap(),
+                r[rel].parse().unwrap_or(f64::NAN),
+                &r[pass] == "true",
+            )
+        })
+        .collect();
+    (table, rows)
+}
+
+/// The table without its last line's wall time (" in 1.3 s").
+fn without_wall_time(table: &str) -> String {
+    match table.rfind(" in ") {
+        Some(i) if table[i..].trim_end().ends_with(" s") => table[..i].to_string(),
+        _ => table.to_string(),
+    }
+}
+
+/// x in percent to two significant figures, trailing zeros dropped: 0.023, 0.87, 0.00047.
+fn percent(x: f64) -> String {
+    let p = 100.0 * x;
+    if p == 0.0 {
+        return "0".into();
+    }
+    let decimals = (1 - p.log10().floor() as i32).max(0) as usize;
+    let s = format!("{p:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// The README's validation summary sentence, from the run's rows.
+fn validation_sentence(rows: &[ValidationRow]) -> String {
+    let passed = rows.iter().filter(|r| r.4).count();
+    let at = |dt: f64| rows.iter().filter(|r| r.2 == dt).count();
+    format!(
+        "**{passed} of {} rows pass** ({} at 1 ms, {} at 1/60 s)",
+        rows.len(),
+        at(1e-3),
+        at(1.0 / 60.0)
+    )
+}
+
+/// The README's headline rows: (the start of the row's first cell, which rows of the run it
+/// summarises).
+type RowFilter = fn(&str, &str) -> bool;
+const HEADLINES: [(&str, RowFilter); 4] = [
+    ("| rolling prism speed", |f, q| {
+        f == "rolling_polygon" && q == "steady speed along the slope"
+    }),
+    ("| impact ratio", |_, q| q.starts_with("impact ratio")),
+    ("| smallest slope for continuous rolling", |_, q| {
+        q == "smallest slope for continuous rolling"
+    }),
+    ("| smallest spin", |f, q| {
+        f == "energy_barrier" && q.starts_with("smallest spin")
+    }),
+];
+
+/// The largest relative error of the rows `filter` selects at 1 ms and at 1/60 s, as the
+/// README's cells ("<= 0.023 %").
+fn headline_cells(rows: &[ValidationRow], filter: RowFilter) -> [String; 2] {
+    [1e-3, 1.0 / 60.0].map(|dt| {
+        let worst = rows
+            .iter()
+            .filter(|r| r.2 == dt && filter(&r.0, &r.1))
+            .fold(0.0f64, |a, r| a.max(r.3));
+        format!("<= {} %", percent(worst))
+    })
+}
+
+/// The README's headline line starting with `start`, its cells.
+fn headline_line<'a>(text: &'a str, start: &str) -> &'a str {
+    text.lines()
+        .find(|l| l.starts_with(start))
+        .unwrap_or_else(|| panic!("README has a row {start:?}"))
+}
+
+#[test]
+fn the_validation_figures_are_what_validate_prints() {
+    let (table, rows) = validate_run();
+    let committed = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/docs/validation_results.md"
+    ))
+    .unwrap();
+    assert!(
+        without_wall_time(&committed) == without_wall_time(&table),
+        "docs/validation_results.md differs from `polyroll validate`; regenerate with `cargo \
+         test --release --test readme_figures -- --ignored`"
+    );
+    let text = readme();
+    assert!(
+        text.contains(&validation_sentence(&rows)),
+        "README's validation count: {}",
+        validation_sentence(&rows)
+    );
+    for (start, filter) in HEADLINES {
+        let line = headline_line(&text, start);
+        let cells: Vec<&str> = line.trim_matches('|').split('|').map(str::trim).collect();
+        let want = headline_cells(&rows, filter);
+        assert_eq!(cells[1..3], want, "README's {start:?} row");
+    }
+}
+
+/// Rewrites docs/validation_results.md and the README's validation figures from a run:
+///     cargo test --release --test readme_figures -- --ignored
+#[test]
+#[ignore]
+fn regenerate_validation_figures() {
+    let (table, rows) = validate_run();
+    std::fs::write(
+        concat!(env!("CARGO_MANIFEST_DIR"), "/docs/validation_results.md"),
+        &table,
+    )
+    .unwrap();
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/README.md");
+    let mut text = readme();
+    let (a, b) = span(&text, "Latest full run: ", ". Headline");
+    text = format!("{}{}{}", &text[..a], validation_sentence(&rows), &text[b..]);
+    for (start, filter) in HEADLINES {
+        let line = headline_line(&text, start).to_string();
+        let mut cells: Vec<String> = line
+            .trim_matches('|')
+            .split('|')
+            .map(|c| c.trim().to_string())
+            .collect();
+        let [ms, hz] = headline_cells(&rows, filter);
+        cells[1] = ms;
+        cells[2] = hz;
+        text = text.replace(&line, &format!("| {} |", cells.join(" | ")));
+    }
+    std::fs::write(path, text).unwrap();
+}
