@@ -1,0 +1,126 @@
+"""polyroll from Python: configurations, rollouts and validation of resonant rolling polyhedra.
+
+The same library calls as the ``polyroll`` command line, with the same validation and the same
+messages: a bad field raises ``ValueError`` with the CLI's error line (without ``error: ``).
+SI units throughout (m, kg, s, rad, N). Rollouts release the interpreter, so Python threads
+(and Ray workers) run them in parallel.
+
+    import polyroll
+    run = polyroll.simulate(polyroll.Config.preset("octagon-rolling").set("ground.friction", 0.5),
+                            record=True)
+    run.summary["faces_net"], run.trajectory["x"]
+"""
+
+from __future__ import annotations
+
+import io
+import json
+from dataclasses import dataclass
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from . import _polyroll
+
+__all__ = ["Config", "Rollout", "simulate", "validate", "presets"]
+
+
+def _format_value(value: Any) -> str:
+    """A Python value as the text of a ``--set key=value`` override."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (int, float, np.floating, np.integer)):
+        # repr of a float is the shortest text that reads back to the same double.
+        return repr(float(value)) if isinstance(value, (float, np.floating)) else str(int(value))
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_format_value(v) for v in value) + "]"
+    if isinstance(value, str):
+        return value
+    raise ValueError(f"{value!r}: a number, a bool, a string or a list of them")
+
+
+class Config:
+    """A validated configuration: a preset or a TOML text, then ``key=value`` overrides.
+
+    Immutable: ``set`` returns a new Config (validated, or ``ValueError``).
+    """
+
+    def __init__(self, *, preset: Optional[str] = None, toml: Optional[str] = None,
+                 overrides: Sequence[str] = ()) -> None:
+        self._preset = preset
+        self._toml = toml
+        self._overrides = list(overrides)
+        # Validates now: a bad design never gets as far as a rollout.
+        self._resolved = _polyroll.load_config(self._preset, self._toml, self._overrides)
+
+    @classmethod
+    def preset(cls, name: str) -> "Config":
+        """A built-in preset (``presets()`` lists them)."""
+        return cls(preset=name)
+
+    @classmethod
+    def from_toml(cls, text: str) -> "Config":
+        """A configuration from TOML text (the format of ``polyroll simulate --config``)."""
+        return cls(toml=text)
+
+    def set(self, key: str, value: Any) -> "Config":
+        """This configuration with ``key`` (a dotted field, e.g. ``ground.friction``) set."""
+        return Config(preset=self._preset, toml=self._toml,
+                      overrides=self._overrides + [f"{key}={_format_value(value)}"])
+
+    @property
+    def overrides(self) -> List[str]:
+        """The ``key=value`` overrides applied, in order (as ``--set`` takes them)."""
+        return list(self._overrides)
+
+    def to_toml(self) -> str:
+        """The whole configuration, defaults filled in, as TOML."""
+        return self._resolved
+
+    def _args(self) -> Tuple[Optional[str], Optional[str], List[str]]:
+        return self._preset, self._toml, self._overrides
+
+    def __repr__(self) -> str:
+        source = f"preset={self._preset!r}" if self._preset else "toml=..."
+        return f"Config({source}, overrides={self._overrides!r})"
+
+
+@dataclass
+class Rollout:
+    """A rollout's results.
+
+    ``summary``: the ``simulate --json`` keys (SI units; ``wall_time_s`` is this run's).
+    ``trajectory``: with ``record=True``, the ``trajectory.csv`` columns as float arrays
+    (``t`` in s, ``x, y, z`` in m, ``qw..qz`` the frame's orientation, ``vx..vz`` m/s,
+    ``wx..wz`` rad/s, ``mass_x..mass_z`` m, ``face``, ``contacts``, the energy ledger in J).
+    """
+
+    summary: Dict[str, Any]
+    trajectory: Optional[Dict[str, np.ndarray]]
+
+
+def _columns(csv_text: str) -> Dict[str, np.ndarray]:
+    lines = csv_text.splitlines()
+    header = lines[0].split(",")
+    data = np.loadtxt(io.StringIO("\n".join(lines[1:])), delimiter=",", ndmin=2)
+    return {name: data[:, i].copy() for i, name in enumerate(header)}
+
+
+def simulate(config: Config, record: bool = False) -> Rollout:
+    """Runs ``config``'s rollout (``sim.duration`` at ``sim.dt``); ``record`` keeps the
+    trajectory, sampled at ``sim.sample_rate``."""
+    summary, trajectory = _polyroll.simulate(*config._args(), record)
+    return Rollout(summary=json.loads(summary),
+                   trajectory=_columns(trajectory) if trajectory is not None else None)
+
+
+def validate(quick: bool = True, dt: Sequence[float] = (), cases: Sequence[str] = ()) -> Dict[str, Any]:
+    """The engine against its closed forms: ``validate --json``'s report (``cases``,
+    ``passed``, ``failed``, ``wall_time_s``). ``dt``: step sizes in s (default 1 ms and 1/60 s);
+    ``cases``: case-name prefixes (default all)."""
+    return json.loads(_polyroll.validate_engine(quick, [float(h) for h in dt], list(cases)))
+
+
+def presets() -> List[Tuple[str, str]]:
+    """The built-in presets: (name, description)."""
+    return _polyroll.presets()

@@ -1,0 +1,103 @@
+//! `polyroll._polyroll`: the Rust side of the Python package (`python/polyroll/`). Thin: each
+//! function loads a configuration exactly as the CLI does (a preset or TOML text, then
+//! `key=value` overrides), calls the same library function as the CLI, and hands back what the
+//! CLI prints with `--json` (serde_json text, which Python's `json` reads to the same floats).
+//! Rollouts and validation run with the interpreter released (`Python::detach`), so Python
+//! threads and Ray workers run them in parallel. Every bad input is a `ValueError` whose message
+//! is the CLI's error line without its `error: ` prefix.
+
+// pyo3's macros expand to the unsafe FFI glue of a CPython extension module.
+#![allow(unsafe_code)]
+
+use polyroll_model::validate::{self, Level, Options};
+use polyroll_model::{Config, Robot, rollout};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// The configuration of `preset` or `toml` with `overrides` (`key=value`), validated.
+fn load(preset: Option<&str>, toml: Option<&str>, overrides: &[String]) -> PyResult<Config> {
+    match (preset, toml) {
+        (Some(name), None) => polyroll_model::presets::preset(name, overrides).map_err(value_error),
+        (None, Some(text)) => {
+            polyroll_model::config::from_toml_str(text, overrides).map_err(value_error)
+        }
+        _ => Err(PyValueError::new_err(
+            "give a preset name or TOML text, not both",
+        )),
+    }
+}
+
+/// Loads and validates a configuration; returns it as TOML.
+#[pyfunction]
+#[pyo3(signature = (preset=None, toml=None, overrides=Vec::new()))]
+fn load_config(
+    preset: Option<&str>,
+    toml: Option<&str>,
+    overrides: Vec<String>,
+) -> PyResult<String> {
+    Ok(load(preset, toml, &overrides)?.to_toml())
+}
+
+/// Runs the configuration's rollout: (the summary as `simulate --json` prints it, the
+/// trajectory as `simulate --out` writes trajectory.csv, or None without `record`).
+#[pyfunction]
+#[pyo3(signature = (preset=None, toml=None, overrides=Vec::new(), record=false))]
+fn simulate(
+    py: Python<'_>,
+    preset: Option<&str>,
+    toml: Option<&str>,
+    overrides: Vec<String>,
+    record: bool,
+) -> PyResult<(String, Option<String>)> {
+    let config = load(preset, toml, &overrides)?;
+    py.detach(move || {
+        let robot = Robot::build(&config).map_err(value_error)?;
+        let run = rollout::run(&robot, record).map_err(value_error)?;
+        let summary = serde_json::to_string_pretty(&run.summary).map_err(value_error)?;
+        let trajectory = record.then(|| rollout::trajectory_csv(&run.trajectory));
+        Ok((summary, trajectory))
+    })
+}
+
+/// Validates the engine against the closed forms: the report as `validate --json` prints it.
+#[pyfunction]
+#[pyo3(signature = (quick=true, dt=Vec::new(), cases=Vec::new()))]
+fn validate_engine(
+    py: Python<'_>,
+    quick: bool,
+    dt: Vec<f64>,
+    cases: Vec<String>,
+) -> PyResult<String> {
+    let options = Options {
+        steps: dt,
+        filters: cases,
+        level: if quick { Level::Quick } else { Level::Full },
+    };
+    py.detach(move || {
+        let report = validate::run(&options, |_, _, _| {}).map_err(value_error)?;
+        serde_json::to_string_pretty(&report).map_err(value_error)
+    })
+}
+
+/// The built-in presets: (name, description).
+#[pyfunction]
+fn presets() -> Vec<(String, String)> {
+    polyroll_model::presets::PRESETS
+        .iter()
+        .map(|(name, description, _)| (name.to_string(), description.to_string()))
+        .collect()
+}
+
+/// The module.
+#[pymodule]
+fn _polyroll(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(load_config, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_engine, m)?)?;
+    m.add_function(wrap_pyfunction!(presets, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,125 @@
+"""The bindings against the CLI: the same summary (every key, bit for bit), the same
+trajectory, the same error messages; rollouts that release the interpreter."""
+
+import json
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import polyroll
+
+
+def same(a, b):
+    """Equal, NaN included (the summary has NaN where a quantity is undefined)."""
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same(a[k], b[k]) for k in a)
+    return a == b
+
+
+@pytest.mark.parametrize("preset,sets", [
+    ("octagon-rolling", [("ground.friction", 0.7), ("sim.duration", 5.0)]),
+    ("prototype-icosahedron", [("sim.dt", 1 / 60), ("sim.duration", 6.0)]),
+])
+def test_summary_is_the_cli_json(cli, preset, sets):
+    config = polyroll.Config.preset(preset)
+    for key, value in sets:
+        config = config.set(key, value)
+    run = polyroll.simulate(config)
+    args = ["simulate", "--preset", preset, "--json"]
+    for key, value in sets:
+        args += ["--set", f"{key}={value!r}"]
+    code, out, err = cli(*args)
+    assert code == 0, err
+    expected = json.loads(out)
+    got = dict(run.summary)
+    del got["wall_time_s"], expected["wall_time_s"]
+    assert got.keys() == expected.keys()
+    for key in expected:
+        assert same(got[key], expected[key]), key
+
+
+def test_trajectory_is_the_cli_csv(cli, tmp_path):
+    config = polyroll.Config.preset("octagon-rolling").set("sim.duration", 2.0)
+    run = polyroll.simulate(config, record=True)
+    code, _, err = cli("simulate", "--preset", "octagon-rolling", "--set", "sim.duration=2.0",
+                       "--out", str(tmp_path / "run"))
+    assert code == 0, err
+    lines = (tmp_path / "run" / "trajectory.csv").read_text().splitlines()
+    header = lines[0].split(",")
+    assert list(run.trajectory.keys()) == header
+    data = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
+    for i, name in enumerate(header):
+        np.testing.assert_array_equal(run.trajectory[name], data[:, i], err_msg=name)
+    # Evenly sampled, the first sample one interval in.
+    t = run.trajectory["t"]
+    assert t[0] == pytest.approx(t[1] - t[0])
+    np.testing.assert_allclose(np.diff(t), t[1] - t[0], rtol=1e-9)
+
+
+@pytest.mark.parametrize("key,value", [
+    ("ground.friction", -1.0),
+    ("sim.dt", 0.0),
+    ("drive.omega", float("nan")),
+    ("frame.nonsense", 1.0),
+])
+def test_bad_input_raises_the_cli_message(cli, key, value):
+    with pytest.raises(ValueError) as raised:
+        polyroll.Config.preset("octagon-rolling").set(key, value)
+    code, _, err = cli("simulate", "--preset", "octagon-rolling", "--set",
+                       f"{key}={polyroll._format_value(value)}", "--json")
+    assert code == 2
+    assert err.strip() == "error: " + str(raised.value)
+
+
+def test_unknown_preset_lists_the_names():
+    with pytest.raises(ValueError, match="octagon-rolling"):
+        polyroll.Config.preset("no-such-preset")
+
+
+def test_toml_round_trip():
+    config = polyroll.Config.preset("seed-matlab-single").set("sim.duration", 1.0)
+    again = polyroll.Config.from_toml(config.to_toml())
+    assert polyroll.simulate(config).summary["displacement_m"] == \
+        polyroll.simulate(again).summary["displacement_m"]
+
+
+def test_rollouts_release_the_interpreter():
+    # While a rollout runs, another Python thread keeps counting; with the interpreter held
+    # it could not run at all during the call.
+    config = polyroll.Config.preset("icosahedron-rolling").set("sim.duration", 20.0)
+    ticks = [0]
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks[0] += 1
+
+    worker = threading.Thread(target=count)
+    worker.start()
+    time.sleep(0.05)
+    before = ticks[0]
+    start = time.perf_counter()
+    polyroll.simulate(config)
+    elapsed = time.perf_counter() - start
+    during = ticks[0] - before
+    stop.set()
+    worker.join()
+    assert elapsed > 0.02, elapsed
+    assert during > 1000, f"{during} counts in {elapsed:.3f} s"
+
+
+def test_validate_quick_passes():
+    report = polyroll.validate(quick=True, dt=[1e-3], cases=["static_tip/octagon"])
+    assert report["failed"] == 0 and report["passed"] > 0
+
+
+def test_presets_are_the_cli_list(cli):
+    names = [name for name, _ in polyroll.presets()]
+    assert "octagon-rolling" in names and len(names) == 6
