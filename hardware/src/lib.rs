@@ -23,6 +23,7 @@
 //! | [`playback`] | [`ServoPlayback`]: string lengths as speed-limited, quantised servos make them |
 //! | [`tracking`] | [`Tracking`]: RMS, offset, phase lag and amplitude ratio of two mass motions |
 //! | [`closed_loop`] | the `strings` model driven by the playback against the intended drive |
+//! | [`design`] | a design's schedule and report as a request says (the CLI's and Python's one path) |
 //! | [`cosim`] | the two-way co-simulation: horns moved by the servo model under the strings' tension |
 //! | [`report`] | [`ScheduleReport`]: everything `polyroll schedule` prints |
 //!
@@ -101,6 +102,7 @@ pub mod bus;
 pub mod closed_loop;
 pub mod control_table;
 pub mod cosim;
+pub mod design;
 pub mod drive_path;
 pub mod emulator;
 pub mod error;
@@ -124,6 +126,7 @@ pub mod units;
 
 pub use closed_loop::{ClosedLoopReport, RunOutcome, closed_loop_check, robot_with_string_lengths};
 pub use cosim::{CoSimReport, co_simulate};
+pub use design::{DesignSchedule, ScheduleRequest, schedule_design, string_count};
 pub use drive_path::DrivePath;
 pub use error::HardwareError;
 pub use export_csv::{CsvSchedule, parse_schedule_csv, schedule_to_csv};

@@ -22,7 +22,7 @@ import numpy as np
 
 from . import _polyroll
 
-__all__ = ["Config", "Rollout", "simulate", "validate", "presets"]
+__all__ = ["Config", "Rollout", "simulate", "validate", "schedule", "presets"]
 
 
 def _format_value(value: Any) -> str:
@@ -119,6 +119,22 @@ def validate(quick: bool = True, dt: Sequence[float] = (), cases: Sequence[str] 
     ``passed``, ``failed``, ``wall_time_s``). ``dt``: step sizes in s (default 1 ms and 1/60 s);
     ``cases``: case-name prefixes (default all)."""
     return json.loads(_polyroll.validate_engine(quick, [float(h) for h in dt], list(cases)))
+
+
+def schedule(config: Config, *, ids: Optional[Sequence[int]] = None,
+             pulley_radius_m: Optional[float] = None, voltage_v: float = 11.1,
+             load_derating: float = 1.0, steps_per_cycle: int = 2, cycles: int = 1,
+             exit_radius_m: Optional[float] = None, no_speed_control: bool = False,
+             closed_loop: bool = True) -> Dict[str, Any]:
+    """The design's AX-12+ schedule report, as ``schedule --json`` prints it: feasibility on
+    speed and torque, sizing (largest feasible amplitude, pulley radius needed), the ``.mtn``
+    timing, and for a strings design the closed loop (``closed_loop``: the playback and the
+    two-way co-simulation). The options are ``schedule``'s flags (pulley radius in m, supply
+    in V)."""
+    return json.loads(_polyroll.schedule(
+        *config._args(), None if ids is None else [int(i) for i in ids], pulley_radius_m,
+        float(voltage_v), float(load_derating), int(steps_per_cycle), int(cycles),
+        exit_radius_m, bool(no_speed_control), bool(closed_loop)))
 
 
 def presets() -> List[Tuple[str, str]]:

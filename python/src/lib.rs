@@ -9,6 +9,7 @@
 // pyo3's macros expand to the unsafe FFI glue of a CPython extension module.
 #![allow(unsafe_code)]
 
+use polyroll_hardware::{ScheduleRequest, ServoId, ServoSpec, schedule_design};
 use polyroll_model::validate::{self, Level, Options};
 use polyroll_model::{Config, Robot, rollout};
 use pyo3::exceptions::PyValueError;
@@ -83,6 +84,54 @@ fn validate_engine(
     })
 }
 
+/// The design's AX-12+ schedule report (feasibility, sizing, closed loop), as `schedule --json`
+/// prints it; the options are `schedule`'s flags.
+#[pyfunction]
+#[pyo3(signature = (preset=None, toml=None, overrides=Vec::new(), ids=None, pulley_radius_m=None,
+    voltage_v=ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V, load_derating=1.0, steps_per_cycle=2,
+    cycles=1, exit_radius_m=None, no_speed_control=false, closed_loop=true))]
+#[allow(clippy::too_many_arguments)]
+fn schedule(
+    py: Python<'_>,
+    preset: Option<&str>,
+    toml: Option<&str>,
+    overrides: Vec<String>,
+    ids: Option<Vec<u8>>,
+    pulley_radius_m: Option<f64>,
+    voltage_v: f64,
+    load_derating: f64,
+    steps_per_cycle: usize,
+    cycles: usize,
+    exit_radius_m: Option<f64>,
+    no_speed_control: bool,
+    closed_loop: bool,
+) -> PyResult<String> {
+    let config = load(preset, toml, &overrides)?;
+    let ids = ids
+        .map(|ids| {
+            ids.into_iter()
+                .map(ServoId::new)
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .transpose()
+        .map_err(value_error)?;
+    let request = ScheduleRequest {
+        ids,
+        pulley_radius_m,
+        voltage_v,
+        load_derating,
+        steps_per_cycle,
+        cycles,
+        exit_radius_m,
+        no_speed_control,
+        closed_loop,
+    };
+    py.detach(move || {
+        let built = schedule_design(&config, &request).map_err(value_error)?;
+        serde_json::to_string_pretty(&built.report).map_err(value_error)
+    })
+}
+
 /// The built-in presets: (name, description).
 #[pyfunction]
 fn presets() -> Vec<(String, String)> {
@@ -98,6 +147,7 @@ fn _polyroll(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_config, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(validate_engine, m)?)?;
+    m.add_function(wrap_pyfunction!(schedule, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     Ok(())
 }

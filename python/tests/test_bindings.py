@@ -123,3 +123,23 @@ def test_validate_quick_passes():
 def test_presets_are_the_cli_list(cli):
     names = [name for name, _ in polyroll.presets()]
     assert "octagon-rolling" in names and len(names) == 6
+
+
+@pytest.mark.parametrize("options,flags", [
+    ({}, []),
+    ({"pulley_radius_m": 0.03, "steps_per_cycle": 4}, ["--pulley-radius", "0.03",
+                                                       "--steps-per-cycle", "4"]),
+])
+def test_schedule_is_the_cli_json(cli, options, flags):
+    config = polyroll.Config.preset("prototype-icosahedron").set("sim.duration", 8.0)
+    report = polyroll.schedule(config, **options)
+    code, out, err = cli("schedule", "--preset", "prototype-icosahedron", "--set",
+                         "sim.duration=8.0", "--json", *flags)
+    assert code in (0, 1), err
+    assert same(report, json.loads(out))
+    assert "cosim" in report["closed_loop"]
+
+
+def test_schedule_bad_input_is_a_value_error():
+    with pytest.raises(ValueError, match="supply_voltage"):
+        polyroll.schedule(polyroll.Config.preset("prototype-icosahedron"), voltage_v=20.0)

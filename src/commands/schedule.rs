@@ -13,11 +13,10 @@ use super::source::ConfigSource;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use polyroll_hardware::{
-    ClosedLoop, Schedule, ScheduleOptions, ScheduleReport, ServoId, ServoSpec, SpeedCommand,
-    StringGeometry, StringMapping, schedule_to_csv, schedule_to_hex_dump, schedule_to_motion,
-    schedule_to_syncwrite_bytes, with_string_suspension,
+    Schedule, ScheduleReport, ScheduleRequest, ServoId, ServoSpec, schedule_design,
+    schedule_to_csv, schedule_to_hex_dump, schedule_to_motion, schedule_to_syncwrite_bytes,
+    string_count,
 };
-use polyroll_model::Robot;
 use std::process::ExitCode;
 
 /// Export formats.
@@ -148,15 +147,8 @@ pub fn build(
     closed_loop: bool,
 ) -> anyhow::Result<Built> {
     let config = source.load()?;
-    let has_strings = config
-        .mass
-        .as_ref()
-        .is_some_and(|m| m.suspension == "strings");
-    let config = with_string_suspension(&config, shape.exit_radius)?;
-    let robot = Robot::build(&config)?;
-    let geometry = StringGeometry::from_robot(&robot)?;
-    let count = geometry.string_count();
     if let Some(servos) = shape.servos {
+        let count = string_count(&config, shape.exit_radius)?;
         if servos != count {
             bail!(
                 "--servos {servos}: this design has {count} strings (12 for an icosahedron's \
@@ -164,39 +156,22 @@ pub fn build(
             );
         }
     }
-    let mut options = ScheduleOptions::new(count)?;
-    if let Some(ids) = &shape.ids {
-        options.servo_ids = parse_ids(ids)?;
-    }
-    if let Some(radius) = shape.pulley_radius {
-        options.mapping = StringMapping::pulley(radius)?;
-    }
-    options.servo = ServoSpec::ax12()
-        .with_supply_voltage(shape.voltage)?
-        .with_load_derating(shape.load_derating)?;
-    options.steps_per_cycle = shape.steps_per_cycle;
-    options.cycles = shape.cycles;
-    if shape.no_speed_control {
-        options.speed_command = SpeedCommand::NoSpeedControl;
-    }
-    let path = polyroll_hardware::DrivePath::from_robot(&robot)?;
-    let schedule = Schedule::build(&geometry, &path, &options)?;
-    let closed_loop = if !closed_loop {
-        ClosedLoop::Skip("--no-closed-loop".into())
-    } else if !has_strings {
-        ClosedLoop::Skip(
-            "the design's suspension is not \"strings\" (its anchors were used for the \
-             kinematics only); set mass.suspension = \"strings\" and [mass.strings] to check it"
-                .into(),
-        )
-    } else {
-        ClosedLoop::Run
+    let request = ScheduleRequest {
+        ids: shape.ids.as_deref().map(parse_ids).transpose()?,
+        pulley_radius_m: shape.pulley_radius,
+        voltage_v: shape.voltage,
+        load_derating: shape.load_derating,
+        steps_per_cycle: shape.steps_per_cycle,
+        cycles: shape.cycles,
+        exit_radius_m: shape.exit_radius,
+        no_speed_control: shape.no_speed_control,
+        closed_loop,
     };
-    let report = ScheduleReport::build(&robot, &schedule, &closed_loop)?;
+    let built = schedule_design(&config, &request)?;
     Ok(Built {
-        schedule,
-        report,
-        servo: options.servo,
+        schedule: built.schedule,
+        report: built.report,
+        servo: built.servo,
     })
 }
 

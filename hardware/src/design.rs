@@ -1,0 +1,125 @@
+//! A design's servo schedule as its request says: the configuration (any suspension: a design
+//! without strings is given them for the kinematics) => its `Schedule` and `ScheduleReport`.
+//! The one place the `schedule` and `play` commands and the Python module build them.
+//!
+//! (config, request) => (schedule, report, servo)
+
+use polyroll_model::{Config, Robot};
+
+use crate::error::HardwareError;
+use crate::kinematics::{StringGeometry, with_string_suspension};
+use crate::mapping::StringMapping;
+use crate::report::{ClosedLoop, ScheduleReport};
+use crate::schedule::{Schedule, ScheduleOptions, SpeedCommand};
+use crate::servo::ServoSpec;
+use crate::{DrivePath, ServoId};
+
+/// How the schedule is cut from the design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScheduleRequest {
+    /// Servo IDs in string order (default 1..=n).
+    pub ids: Option<Vec<ServoId>>,
+    /// Pulley radius at the string, m (default: the report's Eq. 13, 0.09 m per 1023 ticks).
+    pub pulley_radius_m: Option<f64>,
+    /// Supply voltage, V (9-12).
+    pub voltage_v: f64,
+    /// Fraction of the no-load speed reachable under load, in (0, 1].
+    pub load_derating: f64,
+    /// K, steps per drive cycle (the report used 2).
+    pub steps_per_cycle: usize,
+    /// C, drive cycles in the export.
+    pub cycles: usize,
+    /// Exit radius of the strings on the moving mass, m (default: mass.strings.exit_radius, or
+    /// the mass radius for a design without strings).
+    pub exit_radius_m: Option<f64>,
+    /// Write Moving Speed 0 (no speed control).
+    pub no_speed_control: bool,
+    /// Run the closed-loop rollouts (strings designs only).
+    pub closed_loop: bool,
+}
+
+impl Default for ScheduleRequest {
+    /// The report's two poses a cycle, one cycle, Eq. 13, an AX-12+ at 11.1 V, the closed loop.
+    fn default() -> Self {
+        Self {
+            ids: None,
+            pulley_radius_m: None,
+            voltage_v: ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V,
+            load_derating: 1.0,
+            steps_per_cycle: 2,
+            cycles: 1,
+            exit_radius_m: None,
+            no_speed_control: false,
+            closed_loop: true,
+        }
+    }
+}
+
+/// A design's schedule, its report and the servo it was checked against.
+pub struct DesignSchedule {
+    /// The schedule.
+    pub schedule: Schedule,
+    /// Its feasibility (and closed-loop) report.
+    pub report: ScheduleReport,
+    /// The servo model.
+    pub servo: ServoSpec,
+    /// Strings of the design (one servo each).
+    pub string_count: usize,
+}
+
+/// The strings (one servo each) `config` has, or is given for the kinematics with
+/// `exit_radius_m`: cheap, to check a servo count before any work.
+pub fn string_count(config: &Config, exit_radius_m: Option<f64>) -> Result<usize, HardwareError> {
+    let config = with_string_suspension(config, exit_radius_m)?;
+    Ok(StringGeometry::from_robot(&Robot::build(&config)?)?.string_count())
+}
+
+/// Builds `config`'s schedule as `request` says, and its report.
+pub fn schedule_design(
+    config: &Config,
+    request: &ScheduleRequest,
+) -> Result<DesignSchedule, HardwareError> {
+    let has_strings = config
+        .mass
+        .as_ref()
+        .is_some_and(|m| m.suspension == "strings");
+    let config = with_string_suspension(config, request.exit_radius_m)?;
+    let robot = Robot::build(&config)?;
+    let geometry = StringGeometry::from_robot(&robot)?;
+    let string_count = geometry.string_count();
+    let mut options = ScheduleOptions::new(string_count)?;
+    if let Some(ids) = &request.ids {
+        options.servo_ids = ids.clone();
+    }
+    if let Some(radius) = request.pulley_radius_m {
+        options.mapping = StringMapping::pulley(radius)?;
+    }
+    options.servo = ServoSpec::ax12()
+        .with_supply_voltage(request.voltage_v)?
+        .with_load_derating(request.load_derating)?;
+    options.steps_per_cycle = request.steps_per_cycle;
+    options.cycles = request.cycles;
+    if request.no_speed_control {
+        options.speed_command = SpeedCommand::NoSpeedControl;
+    }
+    let path = DrivePath::from_robot(&robot)?;
+    let schedule = Schedule::build(&geometry, &path, &options)?;
+    let closed_loop = if !request.closed_loop {
+        ClosedLoop::Skip("--no-closed-loop".into())
+    } else if !has_strings {
+        ClosedLoop::Skip(
+            "the design's suspension is not \"strings\" (its anchors were used for the \
+             kinematics only); set mass.suspension = \"strings\" and [mass.strings] to check it"
+                .into(),
+        )
+    } else {
+        ClosedLoop::Run
+    };
+    let report = ScheduleReport::build(&robot, &schedule, &closed_loop)?;
+    Ok(DesignSchedule {
+        schedule,
+        report,
+        servo: options.servo,
+        string_count,
+    })
+}
