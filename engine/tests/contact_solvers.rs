@@ -210,3 +210,62 @@ fn every_path_agrees_on_a_rigid_face() {
         }
     }
 }
+
+/// A non-finite free velocity is never answered: every path refuses it (an error, or no
+/// accepted answer), instead of integrating NaN impulses.
+#[test]
+fn a_nan_free_velocity_is_refused() {
+    for params in [primal_only(), ContactParams::default()] {
+        let problem = ImpulseProblem {
+            delassus: (0..9).map(|k| if k % 4 == 0 { 0.5 } else { 0.0 }).collect(),
+            free_velocity: vec![f64::NAN, 0.1, 0.0],
+            contacts: vec![contact(1, 0.5)],
+        };
+        let mut solver = ImpulseSolver::new();
+        if let Ok(stats) = solver.solve(&problem, &params, &[]) {
+            let finite = solver.impulses().iter().all(|l| l.is_finite());
+            assert!(
+                !stats.fixed_point_converged || !finite,
+                "accepted {:?}: {stats:?}",
+                solver.impulses()
+            );
+        }
+    }
+}
+
+/// With a single lagged-cone iteration allowed and the warm start already the fixed point
+/// (the point mass's Coulomb answer), that one QP is solved to the solver's best and the
+/// answer is reported converged.
+#[test]
+fn one_fixed_point_iteration_is_enough_from_the_fixed_point() {
+    let eps = ContactParams::default().regularization;
+    let m = 2.0;
+    let (v, mu) = (DVec3::new(2.0, 0.0, -1.0), 0.5);
+    let ln = m * 1.0 / (1.0 + eps);
+    let problem = ImpulseProblem {
+        delassus: (0..9)
+            .map(|k| if k % 4 == 0 { 1.0 / m } else { 0.0 })
+            .collect(),
+        free_velocity: vec![v.z, v.x, v.y],
+        contacts: vec![contact(7, mu)],
+    };
+    let memory = [polyroll_engine::ContactMemory {
+        feature: 7,
+        impulse: [ln, -mu * ln, 0.0],
+    }];
+    let params = ContactParams {
+        max_fixed_point_iterations: 1,
+        ..primal_only()
+    };
+    let mut solver = ImpulseSolver::new();
+    let stats = solver.solve(&problem, &params, &memory).expect("solve");
+    assert_eq!(stats.path, SolvePath::Primal, "{stats:?}");
+    assert!(stats.fixed_point_converged, "{stats:?}");
+    // The primal solver stops at a velocity error of 1e-8 |r| (2e-8 m/s here): with N_nn =
+    // 1/m that is 4e-8 N s, 2e-8 of the impulse.
+    let l = solver.impulses();
+    assert!(
+        (l[0] - ln).abs() <= 1e-7 * ln && (l[1] + mu * ln).abs() <= 1e-7 * ln,
+        "{l:?}"
+    );
+}

@@ -166,7 +166,9 @@ pub fn co_simulate(
         while t < t1 - 1e-12 {
             let m = ((t - first) / step_s + 1e-9).floor();
             let boundary = first + (m + 1.0) * step_s;
-            let next = boundary.min(t1);
+            // A boundary within rounding of the step's end ends the command in this step.
+            let ends = boundary <= t1 + 1e-9 * step_s;
+            let next = if ends { boundary } else { t1 };
             let step = &schedule.steps()[(m as usize) % k];
             for (i, servo) in servos.iter_mut().enumerate() {
                 let goal = f64::from(step.goals[i].get());
@@ -178,7 +180,7 @@ pub fn co_simulate(
                 report.at_travel_end_servo_steps +=
                     u64::from(p <= 0.0 || p >= f64::from(TICKS_MAX));
                 report.servo_steps += 1;
-                if boundary <= t1 {
+                if ends {
                     // The command ends: it had its whole step to reach this goal.
                     report.max_goal_error_ticks = report.max_goal_error_ticks.max((goal - p).abs());
                 }

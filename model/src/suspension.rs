@@ -211,7 +211,7 @@ impl Drive {
     }
 
     /// Each string's tension at time `t` in `state`, N, into `out` (one per anchor; 0 for a
-    /// slack string). Zero-length for the spring suspensions (`out` untouched).
+    /// slack string). All zero for the spring suspensions.
     pub fn string_tensions(&self, t: f64, state: &State, out: &mut [f64]) {
         out.iter_mut().for_each(|x| *x = 0.0);
         self.each_taut_string(t, state, |i, taut| out[i] = taut.tension);

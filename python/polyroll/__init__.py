@@ -22,7 +22,8 @@ import numpy as np
 
 from . import _polyroll
 
-__all__ = ["Config", "Rollout", "simulate", "validate", "schedule", "presets"]
+__all__ = ["Config", "Rollout", "simulate", "analyze", "analyze_genes", "geometry", "validate",
+           "schedule", "presets"]
 
 
 def _format_value(value: Any) -> str:
@@ -112,6 +113,27 @@ def simulate(config: Config, record: bool = False) -> Rollout:
     summary, trajectory = _polyroll.simulate(*config._args(), record)
     return Rollout(summary=json.loads(summary),
                    trajectory=_columns(trajectory) if trajectory is not None else None)
+
+
+def analyze(config: Config, faithful: bool = False) -> Dict[str, Any]:
+    """The report's analytical model of ``config`` (``analyze --json``): the corrected model
+    (moments in N m, energies in J, forces in N), or with ``faithful`` its single-value MATLAB
+    listing, errors included."""
+    return json.loads(_polyroll.analyze(*config._args(), faithful))
+
+
+def analyze_genes(genes: Sequence[float]) -> Dict[str, Any]:
+    """The report's ``rolling_check_general`` of 12 genes in [0, 1] (``analyze --seed-genes``)."""
+    return json.loads(_polyroll.analyze_genes([float(g) for g in genes]))
+
+
+def geometry(shape: str, edge: float = 0.25, sides: Optional[int] = None,
+             length: Optional[float] = None) -> Dict[str, Any]:
+    """A frame's geometry (``geometry --json``): radii, volume, dihedral angle, edges in m and
+    rad, and the report's Table 1 beside them. ``shape``: prism | tetrahedron | cube |
+    octahedron | dodecahedron | icosahedron; a prism needs ``sides`` and ``length`` (the CLI's
+    defaults are 8 and 0.3 m)."""
+    return json.loads(_polyroll.geometry(shape, float(edge), sides, length))
 
 
 def validate(quick: bool = True, dt: Sequence[float] = (), cases: Sequence[str] = ()) -> Dict[str, Any]:

@@ -132,6 +132,61 @@ fn schedule(
     })
 }
 
+/// The analytical model of a design, as `analyze --json` prints it: the corrected model, or
+/// with `faithful` the report's single-value MATLAB listing.
+#[pyfunction]
+#[pyo3(signature = (preset=None, toml=None, overrides=Vec::new(), faithful=false))]
+fn analyze(
+    preset: Option<&str>,
+    toml: Option<&str>,
+    overrides: Vec<String>,
+    faithful: bool,
+) -> PyResult<String> {
+    use polyroll_model::analytic::{self, from_config, summary};
+    let config = load(preset, toml, &overrides)?;
+    let out = if faithful {
+        let inputs = from_config::single_value_inputs(&config).map_err(value_error)?;
+        summary::single_value_json(&analytic::faithful::single_value(&inputs).map_err(value_error)?)
+    } else {
+        let (geometry, inputs) = from_config::corrected_inputs(&config).map_err(value_error)?;
+        summary::corrected_json(
+            &analytic::evaluate_corrected(geometry, inputs).map_err(value_error)?,
+        )
+    };
+    serde_json::to_string_pretty(&out).map_err(value_error)
+}
+
+/// The report's `rolling_check_general` of 12 genes in [0, 1], as `analyze --seed-genes
+/// --json` prints it.
+#[pyfunction]
+fn analyze_genes(genes: Vec<f64>) -> PyResult<String> {
+    use polyroll_model::analytic::{faithful, summary};
+    let genes: [f64; 12] = genes
+        .as_slice()
+        .try_into()
+        .map_err(|_| PyValueError::new_err("genes: exactly 12 values"))?;
+    for (i, g) in genes.iter().enumerate() {
+        if !(0.0..=1.0).contains(g) {
+            return Err(PyValueError::new_err(format!(
+                "g{} = {g} is out of range: allowed [0, 1]",
+                i + 1
+            )));
+        }
+    }
+    let r = faithful::rolling_check_general(&genes).map_err(value_error)?;
+    serde_json::to_string_pretty(&summary::general_json(&r)).map_err(value_error)
+}
+
+/// A frame's geometry, as `geometry --json` prints it.
+#[pyfunction]
+#[pyo3(signature = (shape, edge, sides=None, length=None))]
+fn geometry(shape: &str, edge: f64, sides: Option<usize>, length: Option<f64>) -> PyResult<String> {
+    use polyroll_model::frame::{FrameGeometry, FrameShape, geometry_report};
+    let shape = FrameShape::from_name(shape, sides, length).map_err(value_error)?;
+    let g = FrameGeometry::new(&shape, edge).map_err(value_error)?;
+    serde_json::to_string_pretty(&geometry_report::rows(&g)).map_err(value_error)
+}
+
 /// The built-in presets: (name, description).
 #[pyfunction]
 fn presets() -> Vec<(String, String)> {
@@ -148,6 +203,9 @@ fn _polyroll(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(validate_engine, m)?)?;
     m.add_function(wrap_pyfunction!(schedule, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze_genes, m)?)?;
+    m.add_function(wrap_pyfunction!(geometry, m)?)?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     Ok(())
 }

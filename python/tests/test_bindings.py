@@ -143,3 +143,42 @@ def test_schedule_is_the_cli_json(cli, options, flags):
 def test_schedule_bad_input_is_a_value_error():
     with pytest.raises(ValueError, match="supply_voltage"):
         polyroll.schedule(polyroll.Config.preset("prototype-icosahedron"), voltage_v=20.0)
+
+
+@pytest.mark.parametrize("preset,faithful", [
+    ("seed-octagon-table4", False), ("seed-matlab-single", True)])
+def test_analyze_is_the_cli_json(cli, preset, faithful):
+    config = polyroll.Config.preset(preset)
+    code, out, err = cli("analyze", "--preset", preset, "--json",
+                         *(["--faithful"] if faithful else []))
+    assert code == 0, err
+    assert same(polyroll.analyze(config, faithful=faithful), json.loads(out))
+
+
+def test_analyze_refuses_what_the_cli_refuses(cli):
+    # The faithful listing takes only its own drive encoding.
+    with pytest.raises(ValueError) as raised:
+        polyroll.analyze(polyroll.Config.preset("seed-octagon-table4"), faithful=True)
+    code, _, err = cli("analyze", "--preset", "seed-octagon-table4", "--faithful", "--json")
+    assert code == 2
+    assert err.strip() == "error: " + str(raised.value)
+
+
+def test_analyze_genes_is_the_cli_json(cli):
+    genes = [0.5] * 12
+    code, out, err = cli("analyze", "--seed-genes", ",".join(["0.5"] * 12), "--json")
+    assert code == 0, err
+    assert same(polyroll.analyze_genes(genes), json.loads(out))
+    with pytest.raises(ValueError, match="g3"):
+        polyroll.analyze_genes([0.5, 0.5, 1.5] + [0.5] * 9)
+
+
+@pytest.mark.parametrize("shape,args,kwargs", [
+    ("icosahedron", ["--edge", "0.3"], {"edge": 0.3}),
+    ("prism", ["--sides", "6", "--edge", "0.2", "--length", "0.4"],
+     {"edge": 0.2, "sides": 6, "length": 0.4}),
+])
+def test_geometry_is_the_cli_json(cli, shape, args, kwargs):
+    code, out, err = cli("geometry", "--shape", shape, *args, "--json")
+    assert code == 0, err
+    assert same(polyroll.geometry(shape, **kwargs), json.loads(out))

@@ -6,7 +6,6 @@ use crate::plots::{Figure4, figure4_svg};
 use anyhow::Context;
 use clap::Args;
 use polyroll_model::analytic::{self, from_config};
-use serde_json::json;
 use std::process::ExitCode;
 
 /// Arguments of `polyroll analyze`.
@@ -49,11 +48,7 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
             }
         }
         let r = analytic::faithful::rolling_check_general(&genes)?;
-        let out = json!({
-            "work": r.work, "idealness": r.idealness, "fitness": r.fitness,
-            "tip_check": r.tip_check, "friction_check": r.friction_check,
-            "mu_needed_max": r.mu_needed_max, "maxf": r.maxf, "maxb": r.maxb, "ampf": r.ampf,
-        });
+        let out = analytic::summary::general_json(&r);
         write_out(
             args,
             &analytic::series_csv(&r),
@@ -72,19 +67,7 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     if args.faithful {
         let inputs = from_config::single_value_inputs(&config)?;
         let r = analytic::faithful::single_value(&inputs)?;
-        let out = json!({
-            "mode": "faithful",
-            "forward_moment_max": r.forward_moment_max,
-            "backward_moment_max": r.backward_moment_max,
-            "tip_check": r.tip_check,
-            "max_mu_needed": r.max_mu_needed,
-            "friction_check": r.friction_check,
-            "work": r.work,
-            "delta_em_j": r.delta_em,
-            "delta_ef_j": r.delta_ef,
-            "energy_check": if r.energy_check_works { "works" } else { "does not work" },
-            "ro": r.ro, "po": r.po, "r1": r.r1, "r2": r.r2, "k": r.k,
-        });
+        let out = analytic::summary::single_value_json(&r);
         write_out(
             args,
             &analytic::series_csv(&r),
@@ -101,29 +84,7 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
     }
     let (geometry, inputs) = from_config::corrected_inputs(&config)?;
     let r = analytic::evaluate_corrected(geometry, inputs)?;
-    let out = json!({
-        "mode": "corrected",
-        "min_moment_front_nm": r.min_moment_front,
-        "max_moment_back_nm": r.max_moment_back,
-        "tip_check": r.tip_check,
-        "max_mu_needed": r.max_mu_needed,
-        "friction_check": r.friction_check,
-        "work": r.work,
-        "min_normal_force_n": r.min_normal_force,
-        "lifts_off": r.lifts_off,
-        "tips_forward": r.tips_forward,
-        "tips_backward": r.tips_backward,
-        "slips": r.slips,
-        "energy_barrier_j": r.energy_barrier,
-        "delta_em_j": r.delta_em,
-        "oscillator_energy_j": r.oscillator_energy,
-        "energy_check_works": r.energy_check_works,
-        "static_tip_limit_x_m": r.static_tip_limit_x,
-        "critical_amplitude_horizontal_m": r.critical_amplitude_horizontal,
-        "onset_friction": r.onset_friction,
-        "idealness": r.idealness,
-        "fitness": r.fitness,
-    });
+    let out = analytic::summary::corrected_json(&r);
     write_out(
         args,
         &analytic::series_csv(&r),

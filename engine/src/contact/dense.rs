@@ -57,7 +57,8 @@ impl DenseLu {
     }
 
     /// Factors `a` and solves in place: `rhs` becomes x. False if a pivot is zero or
-    /// non-finite (relative to 1e-14), in which case `rhs` is unchanged.
+    /// non-finite (relative to 1e-14), in which case `rhs` holds no answer (the small path has
+    /// begun eliminating it).
     pub fn solve(&mut self, d: usize) -> bool {
         if d == 0 {
             return true;

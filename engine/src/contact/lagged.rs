@@ -31,6 +31,10 @@ const INEXACT_FACTOR: f64 = 1e-3;
 
 /// A solver of the QP with fixed friction bounds.
 pub(crate) trait BoundedQp {
+    /// Whether the solver uses `accuracy` (stops early when asked); one that does not always
+    /// solves to its best.
+    const INEXACT: bool = false;
+
     /// Solves the QP with bounds `bounds` (N s, one per contact), writing `lambda` (N s, 3 per
     /// contact; on entry the previous iterate, a warm start the solver may use). `accuracy` is
     /// the relative accuracy the fixed point needs of this QP now (an iterative solver may stop
@@ -88,8 +92,8 @@ pub(crate) struct LaggedResult {
 /// Lagged-cone fixed point from the normal impulses `lambda_n_guess` (N s). `unit` (N s) is
 /// the impulse that cancels the largest free contact velocity (the residual's floor).
 /// Writes the last QP's impulses to `lambda` (N s, 3 per contact; on entry a warm start).
-pub(crate) fn fixed_point(
-    qp: &mut impl BoundedQp,
+pub(crate) fn fixed_point<Q: BoundedQp>(
+    qp: &mut Q,
     friction: &[f64],
     lambda_n_guess: &[f64],
     unit: f64,
@@ -110,7 +114,7 @@ pub(crate) fn fixed_point(
         residual: f64::INFINITY,
         ..LaggedResult::default()
     };
-    for _ in 0..params.max_fixed_point_iterations {
+    for iteration in 0..params.max_fixed_point_iterations {
         let max_bound = friction
             .iter()
             .zip(&s.x)
@@ -124,15 +128,18 @@ pub(crate) fn fixed_point(
                 .map(|(mu, x)| (mu * x).max(floor) * unit),
         );
         result.fixed_point_iterations += 1;
-        // Near the fixed point (and always for the QP whose answer is returned) the QP is
-        // solved to the solver's best; before, to INEXACT_FACTOR of the last residual.
-        let accuracy = if result.residual <= 10.0 * params.fixed_point_tolerance {
-            0.0
-        } else if result.residual.is_finite() {
-            INEXACT_FACTOR * result.residual
-        } else {
-            INEXACT_FACTOR
-        };
+        // Near the fixed point, at the last iteration allowed, and always for a solver that
+        // does not stop early, the QP is solved to the solver's best (so the answer returned
+        // is); before, to INEXACT_FACTOR of the last residual.
+        let last = iteration + 1 == params.max_fixed_point_iterations;
+        let accuracy =
+            if !Q::INEXACT || last || result.residual <= 10.0 * params.fixed_point_tolerance {
+                0.0
+            } else if result.residual.is_finite() {
+                INEXACT_FACTOR * result.residual
+            } else {
+                INEXACT_FACTOR
+            };
         match qp.solve_bounded(&s.bounds, accuracy, lambda) {
             Ok(iterations) => result.qp_iterations += iterations,
             Err((status, iterations)) => {

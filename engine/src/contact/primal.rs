@@ -310,6 +310,8 @@ impl PrimalQp<'_> {
 }
 
 impl BoundedQp for PrimalQp<'_> {
+    const INEXACT: bool = true;
+
     fn solve_bounded(
         &mut self,
         bounds: &[f64],
@@ -317,12 +319,19 @@ impl BoundedQp for PrimalQp<'_> {
         lambda: &mut [f64],
     ) -> Result<u32, (String, u32)> {
         let tolerance = VELOCITY_TOLERANCE.max(accuracy) * self.scratch.v_scale;
+        if !tolerance.is_finite() {
+            return Err(("non-finite free contact velocity".into(), 0));
+        }
         let dim = self.scratch.dim;
         let k = self.scratch.k;
         debug_assert!(self.scratch.warm, "prepare before solving");
         let mut iterations = 0;
         loop {
             let error = self.evaluate(bounds, true);
+            if !error.is_finite() {
+                // NaN compares false: never accept it as converged.
+                return Err(("primal Newton met a non-finite value".into(), iterations));
+            }
             if error <= tolerance {
                 lambda.copy_from_slice(&self.scratch.lam);
                 return Ok(iterations);

@@ -148,6 +148,15 @@ pub(crate) fn solve(
     if m == 0 {
         return Ok(stats);
     }
+    // A non-finite free velocity or Delassus entry (a force that blew up) has no answer: every
+    // path below would compare NaN as "converged" somewhere. An error naming it, not NaN
+    // impulses integrated.
+    if !(r.iter().all(|x| x.is_finite()) && n_mat.iter().all(|x| x.is_finite())) {
+        return Err((
+            "a non-finite free contact velocity or Delassus entry".into(),
+            0,
+        ));
+    }
     // Warm start by feature id.
     scratch.warm.clear();
     scratch.warm.extend(contacts.iter().map(|c| {
@@ -249,10 +258,11 @@ pub(crate) fn solve(
     if params.primal {
         // The lagged-cone fixed point with primal Newton QPs, from Newton's iterate (the
         // nearest to the solution) or else the fast path's guess or the warm start.
-        if scratch.newton_lambda.len() == 3 * m {
+        let from_newton = scratch.newton_lambda.len() == 3 * m;
+        if from_newton {
             lambda.copy_from_slice(&scratch.newton_lambda);
         }
-        start_in_cones(contacts, &scratch.warm, fast_tried, lambda);
+        start_in_cones(contacts, &scratch.warm, fast_tried || from_newton, lambda);
         scratch.friction.clear();
         scratch.friction.extend(contacts.iter().map(|c| c.friction));
         scratch.lambda_n_guess.clear();
@@ -277,13 +287,14 @@ pub(crate) fn solve(
         stats.fixed_point_iterations += res.fixed_point_iterations;
         stats.qp_iterations += res.qp_iterations;
         stats.fixed_point_residual = res.residual;
-        if res.converged {
+        if res.converged && lambda.iter().all(|l| l.is_finite()) {
             stats.path = SolvePath::Primal;
             stats.fixed_point_converged = true;
             finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
             return Ok(stats);
         }
-        if scratch.newton_lambda.len() == 3 * m {
+        // Clarabel's guess below: Newton's iterate if it ran, else the primal's last one.
+        if from_newton {
             lambda.copy_from_slice(&scratch.newton_lambda);
         }
     }

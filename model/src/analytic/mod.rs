@@ -78,6 +78,7 @@ pub mod from_config;
 pub mod idealness;
 mod octave;
 pub mod series_csv;
+pub mod summary;
 
 pub use corrected::{
     CorrectedInputs, CorrectedModel, CorrectedReport, CorrectedSeries, Instant, NormalForceModel,

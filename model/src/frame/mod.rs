@@ -18,6 +18,7 @@
 //! ```
 
 pub mod geometry;
+pub mod geometry_report;
 pub mod mass;
 pub mod report;
 pub mod shape;

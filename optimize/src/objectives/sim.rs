@@ -60,8 +60,9 @@ const TRAVEL_SAMPLES: usize = 256;
 /// The `prototype` fitness of `config` (mass.suspension = "strings"): the co-simulated
 /// rollout's fitness minus PROTOTYPE_PENALTY x the relative excess of the needed speed, the
 /// horns' load torque and the string travel over PROTOTYPE_MARGIN of the servo's ceiling, its
-/// recommended load (1/5 of stall) and the mapping's travel. A drive whose travel the mapping
-/// cannot hold at all has no schedule: it scores -20 minus its travel penalty.
+/// recommended load (1/5 of stall) and the mapping's travel. A drive that has no schedule (its
+/// travel beyond what the mapping holds, or any other reason `Schedule::build` refuses it)
+/// scores -20 minus the larger of its travel penalty and PROTOTYPE_PENALTY.
 pub fn prototype_fitness(config: &Config, hw: &PrototypeHardware) -> Result<f64, String> {
     let robot = Robot::build(config).map_err(|e| e.to_string())?;
     let geometry = StringGeometry::from_robot(&robot).map_err(|e| e.to_string())?;
