@@ -135,6 +135,38 @@ impl<'a> Generation<'a> {
         };
         for window in (0..blocks).step_by(WINDOW as usize) {
             let end = (window + WINDOW).min(blocks);
+            if guard.batched() {
+                // The window as one batch, then each block reduced in order exactly as below.
+                let range = window * BLOCK..(end * BLOCK).min(count);
+                let batch: Vec<(Vec<f64>, u64)> = range
+                    .clone()
+                    .map(|i| {
+                        let mut genes = vec![0.0; d];
+                        genome(i, &mut genes);
+                        (genes, individual_seed(seed, number, first + i))
+                    })
+                    .collect();
+                let scored = guard.evaluate_batch(&batch);
+                for b in window..end {
+                    let mut s = Summary {
+                        n: 0,
+                        mean: 0.0,
+                        m2: 0.0,
+                        best: (f64::NEG_INFINITY, 0, 0),
+                        failures: FailureStats::default(),
+                    };
+                    for i in b * BLOCK..((b + 1) * BLOCK).min(count) {
+                        let k = (i - range.start) as usize;
+                        if let Some(failure) = &scored[k].failure {
+                            s.failures.record(failure);
+                        }
+                        s.push(scored[k].fitness, i, batch[k].1);
+                    }
+                    total.append(s);
+                }
+                (self.progress)(total.n, count);
+                continue;
+            }
             let summaries: Vec<Summary> = (window..end)
                 .into_par_iter()
                 .map(|b| {
@@ -192,18 +224,32 @@ impl<'a> Generation<'a> {
         stream(self.seed, self.number, index, purpose)
     }
 
-    /// Fitness of each genome, in parallel, in the order given.
+    /// Fitness of each genome, in parallel (or as one batch for a batched objective), in the
+    /// order given.
     pub(crate) fn evaluate(&mut self, genomes: &[Vec<f64>]) -> Vec<f64> {
         let first = self.next_index;
         let (seed, number, guard) = (self.seed, self.number, self.guard);
-        let scored: Vec<(u64, Scored)> = genomes
-            .par_iter()
-            .enumerate()
-            .map(|(i, genes)| {
-                let s = individual_seed(seed, number, first + i as u64);
-                (s, guard.evaluate(genes, s))
-            })
-            .collect();
+        let scored: Vec<(u64, Scored)> = if guard.batched() {
+            let batch: Vec<(Vec<f64>, u64)> = genomes
+                .iter()
+                .enumerate()
+                .map(|(i, g)| (g.clone(), individual_seed(seed, number, first + i as u64)))
+                .collect();
+            let seeds: Vec<u64> = batch.iter().map(|(_, s)| *s).collect();
+            seeds
+                .into_iter()
+                .zip(guard.evaluate_batch(&batch))
+                .collect()
+        } else {
+            genomes
+                .par_iter()
+                .enumerate()
+                .map(|(i, genes)| {
+                    let s = individual_seed(seed, number, first + i as u64);
+                    (s, guard.evaluate(genes, s))
+                })
+                .collect()
+        };
         self.next_index += genomes.len() as u64;
         scored
             .into_iter()
@@ -212,11 +258,16 @@ impl<'a> Generation<'a> {
             .collect()
     }
 
-    /// Fitness of one genome, on the calling thread.
+    /// Fitness of one genome, on the calling thread (a batch of one for a batched objective).
     pub(crate) fn evaluate_one(&mut self, genes: &[f64]) -> f64 {
         let s = individual_seed(self.seed, self.number, self.next_index);
         self.next_index += 1;
-        let scored = self.guard.evaluate(genes, s);
+        let scored = if self.guard.batched() {
+            let mut one = self.guard.evaluate_batch(&[(genes.to_vec(), s)]);
+            one.pop().expect("a batch of one scores one")
+        } else {
+            self.guard.evaluate(genes, s)
+        };
         self.keep(s, scored, genes)
     }
 

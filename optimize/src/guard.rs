@@ -76,28 +76,65 @@ impl<'a> Guarded<'a> {
 
     /// Evaluates `genes` with `rng_seed`; never panics, always finite.
     pub fn evaluate(&self, genes: &[f64], rng_seed: u64) -> Scored {
-        let failure = |kind, message| Scored {
-            fitness: self.penalty,
-            failure: Some(Failure { kind, message }),
-        };
         match catch_unwind(AssertUnwindSafe(|| {
             self.objective.evaluate(genes, rng_seed)
         })) {
-            Ok(Ok(f)) if f.is_finite() => Scored {
+            Ok(result) => self.score(result),
+            Err(payload) => self.panicked(payload),
+        }
+    }
+
+    /// Whether the objective takes whole batches ([`Objective::batched`]).
+    pub fn batched(&self) -> bool {
+        self.objective.batched()
+    }
+
+    /// Evaluates a batch through [`Objective::evaluate_batch`], one [`Scored`] per entry in
+    /// order; a panic, or a batch of the wrong length, scores every entry the penalty.
+    pub fn evaluate_batch(&self, batch: &[(Vec<f64>, u64)]) -> Vec<Scored> {
+        match catch_unwind(AssertUnwindSafe(|| self.objective.evaluate_batch(batch))) {
+            Ok(results) if results.len() == batch.len() => {
+                results.into_iter().map(|r| self.score(r)).collect()
+            }
+            Ok(results) => {
+                let message = format!("{} results for a batch of {}", results.len(), batch.len());
+                batch
+                    .iter()
+                    .map(|_| self.failed(FailureKind::Error, message.clone()))
+                    .collect()
+            }
+            Err(payload) => {
+                let scored = self.panicked(payload);
+                batch.iter().map(|_| scored.clone()).collect()
+            }
+        }
+    }
+
+    fn failed(&self, kind: FailureKind, message: String) -> Scored {
+        Scored {
+            fitness: self.penalty,
+            failure: Some(Failure { kind, message }),
+        }
+    }
+
+    fn score(&self, result: std::result::Result<f64, String>) -> Scored {
+        match result {
+            Ok(f) if f.is_finite() => Scored {
                 fitness: f,
                 failure: None,
             },
-            Ok(Ok(f)) => failure(FailureKind::NonFinite, format!("fitness {f}")),
-            Ok(Err(message)) => failure(FailureKind::Error, message),
-            Err(payload) => {
-                let message = payload
-                    .downcast_ref::<&str>()
-                    .map(|s| s.to_string())
-                    .or_else(|| payload.downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "panic with a non-string payload".to_string());
-                failure(FailureKind::Panic, message)
-            }
+            Ok(f) => self.failed(FailureKind::NonFinite, format!("fitness {f}")),
+            Err(message) => self.failed(FailureKind::Error, message),
         }
+    }
+
+    fn panicked(&self, payload: Box<dyn std::any::Any + Send>) -> Scored {
+        let message = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "panic with a non-string payload".to_string());
+        self.failed(FailureKind::Panic, message)
     }
 }
 

@@ -51,6 +51,7 @@
 //! | `mutation_factor` | report GA's uniform mutation width | gene units |
 //! | `mutation_rate`, `mutation_width` | FGA's per-gene mutation probability, half-width | —, gene units |
 
+pub mod ask_tell;
 mod bounds;
 mod budget;
 mod checkpoint;
@@ -68,6 +69,7 @@ mod stream;
 pub mod sweep;
 pub mod test_functions;
 
+pub use ask_tell::{AskTell, Batch};
 pub use bounds::Bounds;
 pub use budget::{Budget, StopReason};
 pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint};

@@ -24,6 +24,19 @@ pub trait Objective: Sync {
 
     /// Fitness of `genes` (length d, each in [0, 1]); higher is better.
     fn evaluate(&self, genes: &[f64], rng_seed: u64) -> Result<f64, String>;
+
+    /// Whether the optimizer should hand this objective whole batches ([`Self::evaluate_batch`])
+    /// instead of evaluating genomes one by one on its rayon pool: for an objective evaluated
+    /// elsewhere (the caller of an ask/tell run, a cluster). False by default.
+    fn batched(&self) -> bool {
+        false
+    }
+
+    /// Fitness of every `(genes, rng_seed)` of `batch`, in order; used only when
+    /// [`Self::batched`]. The default evaluates them one by one.
+    fn evaluate_batch(&self, batch: &[(Vec<f64>, u64)]) -> Vec<Result<f64, String>> {
+        batch.iter().map(|(g, s)| self.evaluate(g, *s)).collect()
+    }
 }
 
 impl<T: Objective + ?Sized> Objective for &T {
@@ -33,6 +46,12 @@ impl<T: Objective + ?Sized> Objective for &T {
     fn evaluate(&self, genes: &[f64], rng_seed: u64) -> Result<f64, String> {
         (**self).evaluate(genes, rng_seed)
     }
+    fn batched(&self) -> bool {
+        (**self).batched()
+    }
+    fn evaluate_batch(&self, batch: &[(Vec<f64>, u64)]) -> Vec<Result<f64, String>> {
+        (**self).evaluate_batch(batch)
+    }
 }
 
 impl<T: Objective + ?Sized> Objective for Box<T> {
@@ -41,6 +60,12 @@ impl<T: Objective + ?Sized> Objective for Box<T> {
     }
     fn evaluate(&self, genes: &[f64], rng_seed: u64) -> Result<f64, String> {
         (**self).evaluate(genes, rng_seed)
+    }
+    fn batched(&self) -> bool {
+        (**self).batched()
+    }
+    fn evaluate_batch(&self, batch: &[(Vec<f64>, u64)]) -> Vec<Result<f64, String>> {
+        (**self).evaluate_batch(batch)
     }
 }
 

@@ -23,7 +23,19 @@ import numpy as np
 from . import _polyroll
 
 __all__ = ["Config", "Rollout", "simulate", "analyze", "analyze_genes", "geometry", "validate",
-           "schedule", "presets"]
+           "schedule", "presets", "Optimizer", "objective_fitness", "objective_genes"]
+
+Optimizer = _polyroll.Optimizer
+Optimizer.__doc__ = """An optimizer run whose evaluations you do (ask/tell).
+
+    opt = polyroll.Optimizer("cmaes", dimension=7, seed=7, max_evaluations=80, population=8)
+    while (batch := opt.ask()) is not None:
+        opt.tell([fitness(genes, seed) for genes, seed in batch])   # None for a failure
+    result = opt.result()   # {"history": [...], "best_fitness", "best_genes", "evaluations"}
+
+Methods: ga, fga, cmaes, nelder-mead, hybrid, grid4 (``polyroll optimize --method``). Genes
+are in [0, 1]; higher fitness is better. With the fitness ``objective_fitness`` gives, the run
+is the CLI's ``polyroll optimize`` with the same method, seed and budget, bit for bit."""
 
 
 def _format_value(value: Any) -> str:
@@ -157,6 +169,22 @@ def schedule(config: Config, *, ids: Optional[Sequence[int]] = None,
         *config._args(), None if ids is None else [int(i) for i in ids], pulley_radius_m,
         float(voltage_v), float(load_derating), int(steps_per_cycle), int(cycles),
         exit_radius_m, bool(no_speed_control), bool(closed_loop)))
+
+
+def objective_fitness(config: Config, genes: Sequence[float], seed: int = 0,
+                      objective: str = "sim", genes_spec: Optional[str] = None) -> float:
+    """What ``polyroll optimize --objective OBJECTIVE [--genes GENES_SPEC]`` scores ``genes``
+    (in [0, 1]) of ``config`` with the individual's ``seed``: the rolling fitness of a rollout
+    (``sim``), its worst case over ``[robust]`` (``robust``), or with the servos in the loop
+    (``prototype``). ValueError if the evaluation fails."""
+    return _polyroll.objective_fitness(*config._args(), objective, genes_spec,
+                                       [float(g) for g in genes], int(seed))
+
+
+def objective_genes(objective: str = "sim", genes_spec: Optional[str] = None) -> List[Tuple[str, float, float]]:
+    """The genes of a robot objective: (config path, lo, hi) each; gene value g in [0, 1] sets
+    the field to lo + (hi - lo) g."""
+    return _polyroll.objective_genes(objective, genes_spec)
 
 
 def presets() -> List[Tuple[str, str]]:

@@ -187,6 +187,152 @@ fn geometry(shape: &str, edge: f64, sides: Option<usize>, length: Option<f64>) -
     serde_json::to_string_pretty(&geometry_report::rows(&g)).map_err(value_error)
 }
 
+/// The fitness the robot objective `objective` (`sim`, `robust`, `prototype`) of a design gives
+/// `genes` (in [0, 1], over `genes_spec`, `--genes` text, default the objective's) with
+/// `rng_seed`: what `polyroll optimize` evaluates.
+#[pyfunction]
+#[pyo3(signature = (preset=None, toml=None, overrides=Vec::new(), objective="sim",
+    genes_spec=None, genes=Vec::new(), rng_seed=0))]
+#[allow(clippy::too_many_arguments)]
+fn objective_fitness(
+    py: Python<'_>,
+    preset: Option<&str>,
+    toml: Option<&str>,
+    overrides: Vec<String>,
+    objective: &str,
+    genes_spec: Option<&str>,
+    genes: Vec<f64>,
+    rng_seed: u64,
+) -> PyResult<f64> {
+    use polyroll_optimize::Objective;
+    let config = load(preset, toml, &overrides)?;
+    let objective =
+        polyroll_optimize::objectives::SimObjective::for_kind(config, objective, genes_spec)
+            .map_err(PyValueError::new_err)?;
+    if genes.len() != objective.dimension() {
+        return Err(PyValueError::new_err(format!(
+            "genes: {} values for {} genes",
+            genes.len(),
+            objective.dimension()
+        )));
+    }
+    py.detach(move || objective.evaluate(&genes, rng_seed))
+        .map_err(PyValueError::new_err)
+}
+
+/// The genes of a robot objective: (config path, lo, hi) each, in order.
+#[pyfunction]
+#[pyo3(signature = (objective="sim", genes_spec=None))]
+fn objective_genes(objective: &str, genes_spec: Option<&str>) -> PyResult<Vec<(String, f64, f64)>> {
+    use polyroll_optimize::objectives::{default_prototype_genes, default_sim_genes, parse_genes};
+    let genes = match genes_spec {
+        Some(text) => parse_genes(text).map_err(PyValueError::new_err)?,
+        None if objective == "prototype" => default_prototype_genes(),
+        None => default_sim_genes(),
+    };
+    Ok(genes.into_iter().map(|g| (g.path, g.lo, g.hi)).collect())
+}
+
+/// An optimizer run whose evaluations the caller does: `ask()` a batch of (genes, seed),
+/// `tell()` their fitness (None for a failed evaluation), until `ask()` gives None; the same
+/// run as `polyroll optimize` with the same method, seed and fitness values.
+#[pyclass(unsendable)]
+struct Optimizer {
+    run: Option<polyroll_optimize::AskTell>,
+    done: Option<(
+        Result<polyroll_optimize::RunResult, String>,
+        polyroll_optimize::Optimizer,
+    )>,
+}
+
+#[pymethods]
+impl Optimizer {
+    #[new]
+    #[pyo3(signature = (method, dimension, seed=1, max_evaluations=None, max_generations=None,
+        population=None, failure_penalty=-1e6))]
+    fn new(
+        method: &str,
+        dimension: usize,
+        seed: u64,
+        max_evaluations: Option<u64>,
+        max_generations: Option<u64>,
+        population: Option<usize>,
+        failure_penalty: f64,
+    ) -> PyResult<Self> {
+        use polyroll_optimize::{Budget, FnObjective, Method, RunSettings};
+        let method = Method::from_name(method, population).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "method {method:?}: allowed {}",
+                Method::NAMES.join(", ")
+            ))
+        })?;
+        let budget = Budget {
+            max_evaluations,
+            max_generations,
+            target_fitness: None,
+        };
+        let settings = RunSettings::new(seed, budget).with_penalty(failure_penalty);
+        // The dimension check only: the run's evaluations come from the caller.
+        let shape = FnObjective::new(dimension, |_: &[f64], _| Ok(0.0));
+        let optimizer =
+            polyroll_optimize::Optimizer::new(&shape, method, settings).map_err(value_error)?;
+        Ok(Self {
+            run: Some(polyroll_optimize::AskTell::start(optimizer)),
+            done: None,
+        })
+    }
+
+    /// The next batch, [(genes, seed)], or None when the run has ended.
+    fn ask(&mut self, py: Python<'_>) -> PyResult<Option<polyroll_optimize::Batch>> {
+        let Some(run) = self.run.as_mut() else {
+            return Ok(None);
+        };
+        let batch = py.detach(|| run.ask()).map_err(value_error)?;
+        if batch.is_none()
+            && let Some(run) = self.run.take()
+        {
+            let (result, optimizer) = run.finish();
+            self.done = Some((result.map_err(|e| e.to_string()), optimizer));
+        }
+        Ok(batch)
+    }
+
+    /// The fitness of the asked batch, in order (None: a failed evaluation, scored as the
+    /// run's penalty and counted).
+    fn tell(&mut self, fitness: Vec<Option<f64>>) -> PyResult<()> {
+        let run = self
+            .run
+            .as_mut()
+            .ok_or_else(|| PyValueError::new_err("the run has ended"))?;
+        run.tell(
+            fitness
+                .into_iter()
+                .map(|f| f.ok_or_else(|| "failed".to_string()))
+                .collect(),
+        )
+        .map_err(value_error)
+    }
+
+    /// After the run: its history as JSON ({"history": [...], "best_fitness", "best_genes",
+    /// "evaluations"}).
+    fn result(&self) -> PyResult<String> {
+        let (result, optimizer) = self
+            .done
+            .as_ref()
+            .ok_or_else(|| PyValueError::new_err("ask until it gives None first"))?;
+        let result = result
+            .as_ref()
+            .map_err(|e| PyValueError::new_err(e.clone()))?;
+        let out = serde_json::json!({
+            "history": optimizer.history(),
+            "best_fitness": result.best_fitness,
+            "best_genes": result.best_genes,
+            "evaluations": optimizer.evaluations(),
+        });
+        serde_json::to_string_pretty(&out).map_err(value_error)
+    }
+}
+
 /// The built-in presets: (name, description).
 #[pyfunction]
 fn presets() -> Vec<(String, String)> {
@@ -206,6 +352,9 @@ fn _polyroll(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(analyze, m)?)?;
     m.add_function(wrap_pyfunction!(analyze_genes, m)?)?;
     m.add_function(wrap_pyfunction!(geometry, m)?)?;
+    m.add_function(wrap_pyfunction!(objective_fitness, m)?)?;
+    m.add_function(wrap_pyfunction!(objective_genes, m)?)?;
+    m.add_class::<Optimizer>()?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     Ok(())
 }

@@ -182,3 +182,41 @@ def test_geometry_is_the_cli_json(cli, shape, args, kwargs):
     code, out, err = cli("geometry", "--shape", shape, *args, "--json")
     assert code == 0, err
     assert same(polyroll.geometry(shape, **kwargs), json.loads(out))
+
+
+def test_ask_tell_reproduces_the_cli_run(cli, tmp_path):
+    """polyroll optimize --objective sim --method cmaes --seed 7 --budget 16 --population 8, and
+    the same run asked and told from Python with objective_fitness: the same history."""
+    preset, sets = "octagon-rolling", ["sim.duration=3.0"]
+    code, _, err = cli("optimize", "--objective", "sim", "--preset", preset, "--set", sets[0],
+                       "--method", "cmaes", "--seed", "7", "--budget", "16", "--population", "8",
+                       "--out", str(tmp_path / "opt"), "--quiet")
+    assert code == 0, err
+    config = polyroll.Config.preset(preset).set("sim.duration", 3.0)
+    genes = polyroll.objective_genes("sim")
+    opt = polyroll.Optimizer("cmaes", dimension=len(genes), seed=7, max_evaluations=16,
+                             population=8)
+    told = 0
+    while (batch := opt.ask()) is not None:
+        opt.tell([polyroll.objective_fitness(config, g, s) for g, s in batch])
+        told += len(batch)
+    result = json.loads(opt.result())
+    assert told == result["evaluations"] == 16
+    rows = (tmp_path / "opt" / "history.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    cli_rows = [dict(zip(header, r.split(","))) for r in rows[1:]]
+    assert len(cli_rows) == len(result["history"])
+    for mine, theirs in zip(result["history"], cli_rows):
+        for key in ("best", "mean", "stdev"):
+            assert mine[key] == float(theirs[key]), key
+        assert mine["evaluations"] == int(theirs["evaluations"])
+
+
+def test_ask_tell_refuses_bad_use():
+    with pytest.raises(ValueError, match="allowed ga, fga, cmaes"):
+        polyroll.Optimizer("simplex", dimension=2)
+    opt = polyroll.Optimizer("cmaes", dimension=2, max_evaluations=20)
+    batch = opt.ask()
+    with pytest.raises(ValueError):
+        opt.tell([0.0] * (len(batch) + 1))
+    opt.tell([None] * len(batch))          # failures are scored, not fatal

@@ -5,13 +5,9 @@ use super::source::ConfigSource;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use polyroll_model::Config;
-use polyroll_optimize::objectives::{
-    AnalyticObjective, ConfigGene, PrototypeHardware, SimObjective, SimScore, check_genes,
-    default_prototype_genes, default_sim_genes, parse_genes,
-};
+use polyroll_optimize::objectives::{AnalyticObjective, SimObjective};
 use polyroll_optimize::{
-    Budget, Checkpoint, CmaesParams, FgaParams, GRID4_MAX_GENES, GaParams, Grid4Params,
-    HybridParams, Method, NelderMeadParams, Objective, Optimizer, RunSettings,
+    Budget, Checkpoint, GRID4_MAX_GENES, Method, Objective, Optimizer, RunSettings,
 };
 use std::io::IsTerminal;
 use std::path::Path;
@@ -323,65 +319,18 @@ fn build_problem(args: &OptimizeArgs) -> anyhow::Result<Problem> {
         return Ok(Problem::Analytic(AnalyticObjective));
     }
     let base: Config = args.source.load()?;
-    let genes: Vec<ConfigGene> = match &args.genes {
-        Some(text) => parse_genes(text).map_err(anyhow::Error::msg)?,
-        None if args.objective_kind() == ObjectiveKind::Prototype => default_prototype_genes(),
-        None => default_sim_genes(),
-    };
-    check_genes(&base, &genes).map_err(anyhow::Error::msg)?;
-    let score = match args.objective_kind() {
-        ObjectiveKind::Robust => SimScore::Robust(base.robust.clone().unwrap_or_default()),
-        ObjectiveKind::Prototype => {
-            let suspension = base.mass.as_ref().map(|m| m.suspension.as_str());
-            if suspension != Some("strings") {
-                bail!(
-                    "--objective prototype: mass.suspension is {:?}, it must be \"strings\" \
-                     (the servos drive strings; try --preset prototype-icosahedron)",
-                    suspension.unwrap_or("none")
-                );
-            }
-            SimScore::Prototype(
-                base.robust.clone().unwrap_or_default(),
-                PrototypeHardware::default(),
-            )
-        }
-        _ => SimScore::Nominal,
-    };
-    Ok(Problem::Sim(Box::new(SimObjective::new(
-        base, genes, score,
-    ))))
+    let objective = SimObjective::for_kind(
+        base,
+        &value_name(&args.objective_kind()),
+        args.genes.as_deref(),
+    )
+    .map_err(anyhow::Error::msg)?;
+    Ok(Problem::Sim(Box::new(objective)))
 }
 
-fn method(args: &OptimizeArgs, dimension: usize) -> Method {
-    let p = args.population;
-    match args.method_name() {
-        MethodName::Ga => {
-            let mut m = GaParams::default();
-            if let Some(p) = p {
-                m.start_population = p;
-                m.child_population = p;
-                m.breeders = (p / 5).max(2);
-            }
-            Method::Ga(m)
-        }
-        MethodName::Fga => {
-            let mut m = FgaParams::default();
-            if let Some(p) = p {
-                m.population = p;
-            }
-            Method::Fga(m)
-        }
-        MethodName::Cmaes => Method::Cmaes(CmaesParams {
-            population: p,
-            ..CmaesParams::default()
-        }),
-        MethodName::NelderMead => Method::NelderMead(NelderMeadParams::default()),
-        MethodName::Hybrid => {
-            let _ = dimension;
-            Method::Hybrid(HybridParams::default())
-        }
-        MethodName::Grid4 => Method::Grid4(Grid4Params::default()),
-    }
+fn method(args: &OptimizeArgs, _dimension: usize) -> Method {
+    Method::from_name(&value_name(&args.method_name()), args.population)
+        .expect("every --method value is a method name")
 }
 
 /// grid4's cost up front: 4^d evaluations a round, refused when the rounds asked for cannot fit

@@ -52,6 +52,44 @@ pub enum Method {
     Grid4(Grid4Params),
 }
 
+impl Method {
+    /// The method `name` names (`ga`, `fga`, `cmaes`, `nelder-mead`, `hybrid`, `grid4`, as
+    /// `polyroll optimize --method` takes them) with its defaults and, where it has one, the
+    /// population `population`: the GA's start and child populations (its breeders a fifth of
+    /// it, at least 2), FGA's population, CMA-ES's lambda. None for an unknown name.
+    pub fn from_name(name: &str, population: Option<usize>) -> Option<Method> {
+        Some(match name {
+            "ga" => {
+                let mut m = GaParams::default();
+                if let Some(p) = population {
+                    m.start_population = p;
+                    m.child_population = p;
+                    m.breeders = (p / 5).max(2);
+                }
+                Method::Ga(m)
+            }
+            "fga" => {
+                let mut m = FgaParams::default();
+                if let Some(p) = population {
+                    m.population = p;
+                }
+                Method::Fga(m)
+            }
+            "cmaes" => Method::Cmaes(CmaesParams {
+                population,
+                ..CmaesParams::default()
+            }),
+            "nelder-mead" => Method::NelderMead(NelderMeadParams::default()),
+            "hybrid" => Method::Hybrid(HybridParams::default()),
+            "grid4" => Method::Grid4(Grid4Params::default()),
+            _ => return None,
+        })
+    }
+
+    /// The names [`Method::from_name`] takes.
+    pub const NAMES: [&'static str; 6] = ["ga", "fga", "cmaes", "nelder-mead", "hybrid", "grid4"];
+}
+
 /// Which method ran a generation (recorded in [`crate::GenerationRecord::method`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]

@@ -145,6 +145,43 @@ impl SimObjective {
         Self { base, genes, score }
     }
 
+    /// The robot objective `kind` (`sim`, `robust` or `prototype`, as `polyroll optimize
+    /// --objective` names them) of `base` over `genes` (`--genes` text; default the kind's
+    /// default genes), checked: the genes against their fields' ranges, `prototype` against the
+    /// suspension. The one constructor of the CLI and the Python module.
+    pub fn for_kind(base: Config, kind: &str, genes: Option<&str>) -> Result<Self, String> {
+        let genes = match genes {
+            Some(text) => super::genes::parse_genes(text)?,
+            None if kind == "prototype" => super::genes::default_prototype_genes(),
+            None => super::genes::default_sim_genes(),
+        };
+        super::genes::check_genes(&base, &genes)?;
+        let score = match kind {
+            "sim" => SimScore::Nominal,
+            "robust" => SimScore::Robust(base.robust.clone().unwrap_or_default()),
+            "prototype" => {
+                let suspension = base.mass.as_ref().map(|m| m.suspension.as_str());
+                if suspension != Some("strings") {
+                    return Err(format!(
+                        "--objective prototype: mass.suspension is {:?}, it must be \"strings\" \
+                         (the servos drive strings; try --preset prototype-icosahedron)",
+                        suspension.unwrap_or("none")
+                    ));
+                }
+                SimScore::Prototype(
+                    base.robust.clone().unwrap_or_default(),
+                    PrototypeHardware::default(),
+                )
+            }
+            other => {
+                return Err(format!(
+                    "--objective {other}: allowed sim, robust, prototype (analytic has no config)"
+                ));
+            }
+        };
+        Ok(Self::new(base, genes, score))
+    }
+
     /// The genes.
     pub fn genes(&self) -> &[ConfigGene] {
         &self.genes
