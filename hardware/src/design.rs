@@ -63,8 +63,6 @@ pub struct DesignSchedule {
     pub report: ScheduleReport,
     /// The servo model.
     pub servo: ServoSpec,
-    /// Strings of the design (one servo each).
-    pub string_count: usize,
 }
 
 /// The strings (one servo each) `config` has, or is given for the kinematics with
@@ -86,8 +84,7 @@ pub fn schedule_design(
     let config = with_string_suspension(config, request.exit_radius_m)?;
     let robot = Robot::build(&config)?;
     let geometry = StringGeometry::from_robot(&robot)?;
-    let string_count = geometry.string_count();
-    let mut options = ScheduleOptions::new(string_count)?;
+    let mut options = ScheduleOptions::new(geometry.string_count())?;
     if let Some(ids) = &request.ids {
         options.servo_ids = ids.clone();
     }
@@ -120,6 +117,5 @@ pub fn schedule_design(
         schedule,
         report,
         servo: options.servo,
-        string_count,
     })
 }

@@ -224,12 +224,8 @@ fn objective_fitness(
 #[pyfunction]
 #[pyo3(signature = (objective="sim", genes_spec=None))]
 fn objective_genes(objective: &str, genes_spec: Option<&str>) -> PyResult<Vec<(String, f64, f64)>> {
-    use polyroll_optimize::objectives::{default_prototype_genes, default_sim_genes, parse_genes};
-    let genes = match genes_spec {
-        Some(text) => parse_genes(text).map_err(PyValueError::new_err)?,
-        None if objective == "prototype" => default_prototype_genes(),
-        None => default_sim_genes(),
-    };
+    let genes = polyroll_optimize::objectives::genes_for(objective, genes_spec)
+        .map_err(PyValueError::new_err)?;
     Ok(genes.into_iter().map(|g| (g.path, g.lo, g.hi)).collect())
 }
 

@@ -143,6 +143,16 @@ pub fn default_prototype_genes() -> Vec<ConfigGene> {
     .expect("valid default genes")
 }
 
+/// The genes of the robot objective `kind` (`sim`, `robust`, `prototype`): `spec` (`--genes`
+/// text) parsed, or the kind's defaults.
+pub fn genes_for(kind: &str, spec: Option<&str>) -> Result<Vec<ConfigGene>, String> {
+    match spec {
+        Some(text) => parse_genes(text),
+        None if kind == "prototype" => Ok(default_prototype_genes()),
+        None => Ok(default_sim_genes()),
+    }
+}
+
 /// Default genes of the `sim` objective: the drive, and the suspension's damping.
 pub fn default_sim_genes() -> Vec<ConfigGene> {
     parse_genes(

@@ -8,7 +8,8 @@ mod sim;
 
 pub use analytic::AnalyticObjective;
 pub use genes::{
-    ConfigGene, GENE_PATHS, check_genes, default_prototype_genes, default_sim_genes, parse_genes,
+    ConfigGene, GENE_PATHS, check_genes, default_prototype_genes, default_sim_genes, genes_for,
+    parse_genes,
 };
 pub use sim::{
     PROTOTYPE_MARGIN, PROTOTYPE_PENALTY, PrototypeHardware, SimObjective, SimScore,

@@ -150,11 +150,7 @@ impl SimObjective {
     /// default genes), checked: the genes against their fields' ranges, `prototype` against the
     /// suspension. The one constructor of the CLI and the Python module.
     pub fn for_kind(base: Config, kind: &str, genes: Option<&str>) -> Result<Self, String> {
-        let genes = match genes {
-            Some(text) => super::genes::parse_genes(text)?,
-            None if kind == "prototype" => super::genes::default_prototype_genes(),
-            None => super::genes::default_sim_genes(),
-        };
+        let genes = super::genes::genes_for(kind, genes)?;
         super::genes::check_genes(&base, &genes)?;
         let score = match kind {
             "sim" => SimScore::Nominal,
