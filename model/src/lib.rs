@@ -28,6 +28,7 @@ pub mod metrics;
 pub mod presets;
 pub mod robot;
 pub mod rollout;
+pub mod source;
 pub mod suspension;
 pub mod validate;
 

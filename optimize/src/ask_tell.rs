@@ -16,7 +16,8 @@ use std::thread::JoinHandle;
 use crate::error::{OptimizeError, Result};
 use crate::objective::Objective;
 use crate::record::RunResult;
-use crate::run::Optimizer;
+use crate::run::{Optimizer, Progress};
+use std::ops::ControlFlow;
 
 /// One batch to evaluate: each individual's genes (in [0, 1]^d) and its rng seed.
 pub type Batch = Vec<(Vec<f64>, u64)>;
@@ -77,7 +78,16 @@ pub struct AskTell {
 
 impl AskTell {
     /// Starts `optimizer`'s run (new or resumed) on its own thread.
-    pub fn start(mut optimizer: Optimizer) -> Self {
+    pub fn start(optimizer: Optimizer) -> Self {
+        Self::start_observing(optimizer, |_| ControlFlow::Continue(()))
+    }
+
+    /// Starts `optimizer`'s run on its own thread, calling `observer` there after every
+    /// generation (as [`Optimizer::run_with`] does: write the run's files, stop it).
+    pub fn start_observing(
+        mut optimizer: Optimizer,
+        mut observer: impl FnMut(&Progress<'_>) -> ControlFlow<()> + Send + 'static,
+    ) -> Self {
         let (ask_tx, asks) = channel();
         let (tells, tell_rx) = channel();
         let remote = Remote {
@@ -86,7 +96,7 @@ impl AskTell {
             tells: Mutex::new(tell_rx),
         };
         let thread = std::thread::spawn(move || {
-            let result = optimizer.run(&remote);
+            let result = optimizer.run_with(&remote, &mut observer);
             let _ = ask_tx.send(FromRun::Done(Box::new((result, optimizer))));
         });
         Self {

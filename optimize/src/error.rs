@@ -30,6 +30,10 @@ pub enum OptimizeError {
     /// A checkpoint could not be parsed or does not describe a consistent run.
     #[error("checkpoint: {0}")]
     Checkpoint(String),
+    /// A run's settings or folder: a setting that differs from the recorded run's, a design
+    /// that cannot be loaded, a method that does not take a setting.
+    #[error("{0}")]
+    Run(String),
     /// Reading or writing a checkpoint file failed.
     #[error("{path}: {message}")]
     Io {

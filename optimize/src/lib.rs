@@ -64,6 +64,7 @@ mod objective;
 pub mod objectives;
 mod record;
 mod run;
+pub mod run_files;
 mod settings;
 mod stream;
 pub mod sweep;

@@ -116,3 +116,42 @@ fn the_robust_objective_is_the_worst_rollout_of_its_scenarios() {
         "the scenarios differ: {all:?}"
     );
 }
+
+/// A distributed run evaluates each (genome, condition) apart and folds them: the fold of the
+/// conditions must be the objective's own evaluation, bit for bit, for every score, and a
+/// condition that fails makes the evaluation fail with its message.
+#[test]
+fn conditions_evaluated_apart_fold_to_the_evaluation() {
+    let base = preset("octagon-rolling", &["sim.duration=3".into()]).unwrap();
+    for (kind, conditions) in [("sim", 1), ("robust", 8)] {
+        let o = SimObjective::for_kind(base.clone(), kind, None).unwrap();
+        assert_eq!(o.conditions(), conditions, "{kind}");
+        assert_eq!(o.kind(), kind);
+        for genes in [
+            vec![0.5; o.dimension()],
+            vec![0.2, 0.9, 0.1, 0.7, 0.4, 0.6, 0.3],
+        ] {
+            let apart: Vec<_> = (0..conditions)
+                .map(|k| o.evaluate_condition(&genes, k))
+                .collect();
+            let folded = o.fold(apart.clone()).unwrap();
+            assert_eq!(
+                folded.to_bits(),
+                o.evaluate(&genes, 0).unwrap().to_bits(),
+                "{kind}"
+            );
+            // The worst case is the least condition, not (say) the first or the mean.
+            let least = apart
+                .iter()
+                .map(|r| *r.as_ref().unwrap())
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(folded, least);
+        }
+        let e = o.evaluate_condition(&[0.5; 7], conditions).unwrap_err();
+        assert!(e.contains("out of range"), "{e}");
+    }
+    let o = SimObjective::for_kind(base, "robust", None).unwrap();
+    let failed = o.fold([Ok(1.0), Err("diverged".to_string()), Ok(-3.0)]);
+    assert_eq!(failed, Err("diverged".to_string()));
+    assert_eq!(o.fold([Ok(1.0), Ok(f64::NAN), Ok(-3.0)]), Ok(-3.0));
+}

@@ -15,6 +15,8 @@ use polyroll_model::{Config, Robot, rollout};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+mod run;
+
 fn value_error(e: impl std::fmt::Display) -> PyErr {
     PyValueError::new_err(e.to_string())
 }
@@ -351,6 +353,8 @@ fn _polyroll(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(objective_fitness, m)?)?;
     m.add_function(wrap_pyfunction!(objective_genes, m)?)?;
     m.add_class::<Optimizer>()?;
+    m.add_class::<run::Run>()?;
+    m.add_class::<run::RobotObjective>()?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
     Ok(())
 }

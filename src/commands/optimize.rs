@@ -4,13 +4,8 @@
 use super::source::ConfigSource;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use polyroll_model::Config;
-use polyroll_optimize::objectives::{AnalyticObjective, SimObjective};
-use polyroll_optimize::{
-    Budget, Checkpoint, GRID4_MAX_GENES, Method, Objective, Optimizer, RunSettings,
-};
+use polyroll_optimize::run_files::{Finished, OpenRun, RunRequest};
 use std::io::IsTerminal;
-use std::path::Path;
 use std::process::ExitCode;
 
 /// Which fitness is maximised.
@@ -96,33 +91,21 @@ pub struct OptimizeArgs {
 }
 
 impl OptimizeArgs {
-    fn objective_kind(&self) -> ObjectiveKind {
-        self.objective.unwrap_or(ObjectiveKind::Sim)
+    /// The settings as given (None where a flag is absent).
+    fn request(&self) -> RunRequest {
+        RunRequest {
+            objective: self.objective.map(|o| value_name(&o)),
+            method: self.method.map(|m| value_name(&m)),
+            seed: self.seed,
+            generations: self.generations,
+            budget: self.budget,
+            population: self.population,
+            genes: self.genes.clone(),
+            preset: self.source.preset.clone(),
+            config: self.source.config.as_ref().map(|p| p.display().to_string()),
+            overrides: self.source.overrides.clone(),
+        }
     }
-    fn method_name(&self) -> MethodName {
-        self.method.unwrap_or(MethodName::Cmaes)
-    }
-    fn seed_value(&self) -> u64 {
-        self.seed.unwrap_or(1)
-    }
-}
-
-/// The settings of a run, recorded in `run.json` beside its checkpoint: `--resume` takes them
-/// from there and refuses any that is given again with another value.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-struct RunKey {
-    objective: String,
-    method: String,
-    seed: u64,
-    generations: Option<u64>,
-    budget: Option<u64>,
-    population: Option<usize>,
-    genes: Option<String>,
-    preset: Option<String>,
-    config: Option<String>,
-    overrides: Vec<String>,
-    /// FNV-1a hash of the loaded design's TOML (none for the analytic objective).
-    design: Option<String>,
 }
 
 fn value_name<T: ValueEnum>(v: &T) -> String {
@@ -131,293 +114,14 @@ fn value_name<T: ValueEnum>(v: &T) -> String {
         .unwrap_or_default()
 }
 
-/// FNV-1a 64 of `text`, as 16 hex digits.
-fn fnv1a(text: &str) -> String {
-    let h = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
-    });
-    format!("{h:016x}")
-}
-
-fn run_key(args: &OptimizeArgs) -> anyhow::Result<RunKey> {
-    let design = if args.objective_kind() == ObjectiveKind::Analytic {
-        None
-    } else {
-        Some(fnv1a(&args.source.load()?.to_toml()))
-    };
-    Ok(RunKey {
-        objective: value_name(&args.objective_kind()),
-        method: value_name(&args.method_name()),
-        seed: args.seed_value(),
-        generations: args.generations,
-        budget: args.budget,
-        population: args.population,
-        genes: args.genes.clone(),
-        preset: args.source.preset.clone(),
-        config: args.source.config.as_ref().map(|p| p.display().to_string()),
-        overrides: args.source.overrides.clone(),
-        design,
-    })
-}
-
-/// For `--resume`: the arguments with the recorded settings filled in; a setting given with
-/// another value than the run's is an error naming it.
-fn resolve(args: &OptimizeArgs) -> anyhow::Result<OptimizeArgs> {
-    let mut a = args.clone();
-    if !args.resume {
-        return Ok(a);
-    }
-    let path = args.out.join("run.json");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("--resume: reading {}", path.display()))?;
-    let key: RunKey = serde_json::from_str(&text)
-        .with_context(|| format!("--resume: {} is corrupt", path.display()))?;
-    let differs = |flag: &str, given: String, recorded: String| {
-        anyhow::anyhow!(
-            "--resume: {flag} {given} differs from the run's {recorded} (recorded in {}); give \
-             the same value or none",
-            path.display()
-        )
-    };
-    macro_rules! same {
-        ($given:expr, $recorded:expr, $flag:expr) => {
-            if let Some(g) = $given {
-                if Some(&g) != $recorded.as_ref() {
-                    let recorded = $recorded
-                        .as_ref()
-                        .map_or("(none)".to_string(), |r| r.to_string());
-                    return Err(differs($flag, g.to_string(), recorded));
-                }
-            }
-        };
-    }
-    if let Some(o) = args.objective
-        && value_name(&o) != key.objective
-    {
-        return Err(differs(
-            "--objective",
-            value_name(&o),
-            key.objective.clone(),
-        ));
-    }
-    if let Some(m) = args.method
-        && value_name(&m) != key.method
-    {
-        return Err(differs("--method", value_name(&m), key.method.clone()));
-    }
-    if let Some(s) = args.seed
-        && s != key.seed
-    {
-        return Err(differs("--seed", s.to_string(), key.seed.to_string()));
-    }
-    same!(args.generations, key.generations, "--generations");
-    same!(args.budget, key.budget, "--budget");
-    same!(args.population, key.population, "--population");
-    same!(args.genes.clone(), key.genes, "--genes");
-    same!(args.source.preset.clone(), key.preset, "--preset");
-    same!(
-        args.source.config.as_ref().map(|p| p.display().to_string()),
-        key.config,
-        "--config"
-    );
-    if !args.source.overrides.is_empty() && args.source.overrides != key.overrides {
-        return Err(differs(
-            "--set",
-            args.source.overrides.join(" "),
-            key.overrides.join(" "),
-        ));
-    }
-    a.objective = ObjectiveKind::from_str(&key.objective, true).ok();
-    a.method = MethodName::from_str(&key.method, true).ok();
-    a.seed = Some(key.seed);
-    a.generations = key.generations;
-    a.budget = key.budget;
-    a.population = key.population;
-    a.genes = key.genes.clone();
-    a.source.preset = key.preset.clone();
-    a.source.config = key.config.as_ref().map(std::path::PathBuf::from);
-    a.source.overrides = key.overrides.clone();
-    let now = run_key(&a)?;
-    if now.design != key.design {
-        bail!(
-            "--resume: the design differs from the run's (its configuration changed since the \
-             run started: hash {} vs {} in {})",
-            now.design.unwrap_or_default(),
-            key.design.unwrap_or_default(),
-            path.display()
-        );
-    }
-    Ok(a)
-}
-
-/// The objective with what it needs to write the best design back as a config.
-enum Problem {
-    Analytic(AnalyticObjective),
-    Sim(Box<SimObjective>),
-}
-
-impl Problem {
-    fn objective(&self) -> &dyn Objective {
-        match self {
-            Problem::Analytic(o) => o,
-            Problem::Sim(o) => o.as_ref(),
-        }
-    }
-
-    /// (name, value) of each decoded gene.
-    fn params(&self, genes: &[f64]) -> Vec<(String, f64)> {
-        match self {
-            Problem::Analytic(_) => {
-                let g: [f64; 12] = genes.try_into().unwrap_or([0.0; 12]);
-                let v = polyroll_model::analytic::faithful::find_vars(&g);
-                [
-                    ("mf", v.mf),
-                    ("mm", v.mm),
-                    ("pox", v.pox),
-                    ("poy", v.poy),
-                    ("l", v.l),
-                    ("n", v.n),
-                    ("r1_frac", v.r1_frac),
-                    ("r2_frac", v.r2_frac),
-                    ("rm", v.rm),
-                    ("mu", v.mu),
-                    ("phi", v.phi),
-                    ("omega", v.omega),
-                ]
-                .into_iter()
-                .map(|(k, x)| (k.to_string(), x))
-                .collect()
-            }
-            Problem::Sim(o) => o
-                .genes()
-                .iter()
-                .zip(genes)
-                .map(|(g, x)| (g.path.clone(), g.lo + (g.hi - g.lo) * x))
-                .collect(),
-        }
-    }
-
-    /// The best design as a loadable configuration.
-    fn best_toml(&self, genes: &[f64]) -> anyhow::Result<String> {
-        match self {
-            Problem::Sim(o) => Ok(o.config(genes).map_err(anyhow::Error::msg)?.to_toml()),
-            Problem::Analytic(_) => {
-                let g: [f64; 12] = genes.try_into().context("12 genes")?;
-                let v = polyroll_model::analytic::faithful::find_vars(&g);
-                let c = polyroll_model::analytic::from_config::find_vars_config(&v)?;
-                Ok(c.to_toml())
-            }
-        }
-    }
-}
-
-fn build_problem(args: &OptimizeArgs) -> anyhow::Result<Problem> {
-    if args.objective_kind() == ObjectiveKind::Analytic {
-        if args.genes.is_some() {
-            bail!("--genes applies to the sim and robust objectives (analytic has find_vars' 12)");
-        }
-        return Ok(Problem::Analytic(AnalyticObjective));
-    }
-    let base: Config = args.source.load()?;
-    let objective = SimObjective::for_kind(
-        base,
-        &value_name(&args.objective_kind()),
-        args.genes.as_deref(),
+/// The design a request names, loaded as `--preset` / `--config` / `--set` load it.
+fn load_design(request: &RunRequest) -> Result<polyroll_model::Config, String> {
+    polyroll_model::source::load(
+        request.preset.as_deref(),
+        request.config.as_deref().map(std::path::Path::new),
+        &request.overrides,
     )
-    .map_err(anyhow::Error::msg)?;
-    Ok(Problem::Sim(Box::new(objective)))
 }
-
-fn method(args: &OptimizeArgs, _dimension: usize) -> Method {
-    Method::from_name(&value_name(&args.method_name()), args.population)
-        .expect("every --method value is a method name")
-}
-
-/// grid4's cost up front: 4^d evaluations a round, refused when the rounds asked for cannot fit
-/// the evaluation budget (one line with the counts), so that nothing runs for hours by surprise.
-fn check_grid4_budget(args: &OptimizeArgs, dimension: usize) -> anyhow::Result<()> {
-    if args.method_name() != MethodName::Grid4 {
-        return Ok(());
-    }
-    if dimension > GRID4_MAX_GENES {
-        bail!(
-            "--method grid4 over {dimension} genes: 4^{dimension} evaluations a round; allowed at most {GRID4_MAX_GENES} genes"
-        );
-    }
-    if args.population.is_some() {
-        bail!("--population does not apply to grid4 (a round is every 4^d combination)");
-    }
-    let per_round = 4u64.pow(dimension as u32);
-    let rounds = args.generations.unwrap_or(GRID4_DEFAULT_ROUNDS);
-    if let Some(max) = args.budget {
-        let need = per_round.saturating_mul(rounds);
-        if args.generations.is_some() && need > max {
-            bail!(
-                "--method grid4 over {dimension} genes: {rounds} rounds x 4^{dimension} = {need} evaluations exceed --max-evaluations {max}"
-            );
-        }
-        if per_round > max {
-            bail!(
-                "--method grid4 over {dimension} genes: one round is 4^{dimension} = {per_round} evaluations, above --max-evaluations {max}"
-            );
-        }
-    }
-    Ok(())
-}
-
-/// individuals.csv: its header, and one row per individual (appended generation by generation).
-struct IndividualsCsv {
-    file: std::io::BufWriter<std::fs::File>,
-}
-
-impl IndividualsCsv {
-    /// A new file for a new run; for a resumed run, the existing file cut to the generations
-    /// before the checkpoint's (a run killed after its last checkpoint appended more).
-    fn open(path: &Path, header: &str, resume_at: Option<u64>) -> anyhow::Result<Self> {
-        let mut text = format!("{header}\n");
-        if let Some(generation) = resume_at
-            && let Ok(old) = std::fs::read_to_string(path)
-        {
-            for line in old.lines().skip(1) {
-                let g: Option<u64> = line.split(',').next().and_then(|g| g.parse().ok());
-                if g.is_some_and(|g| g < generation) {
-                    text.push_str(line);
-                    text.push('\n');
-                }
-            }
-        }
-        std::fs::write(path, &text).with_context(|| format!("writing {}", path.display()))?;
-        let file = std::fs::OpenOptions::new()
-            .append(true)
-            .open(path)
-            .with_context(|| format!("writing {}", path.display()))?;
-        Ok(Self {
-            file: std::io::BufWriter::new(file),
-        })
-    }
-
-    fn append(&mut self, individuals: &[polyroll_optimize::Individual]) -> anyhow::Result<()> {
-        use std::io::Write;
-        for i in individuals {
-            let genes: Vec<String> = i.genes.iter().map(|g| g.to_string()).collect();
-            writeln!(
-                self.file,
-                "{},{},{},{}",
-                i.generation,
-                i.seed,
-                i.fitness,
-                genes.join(",")
-            )?;
-        }
-        Ok(())
-    }
-}
-
-/// Wall seconds between checkpoint writes.
-const CHECKPOINT_EVERY_S: f64 = 2.0;
-
-/// Rounds of grid4 when neither --rounds nor --max-evaluations is given.
-const GRID4_DEFAULT_ROUNDS: u64 = 3;
 
 /// Runs the command.
 pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
@@ -427,51 +131,14 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
     if !given.resume {
         super::output::check_dir("--out", &given.out)?;
     }
-    let resolved = resolve(given)?;
-    let args = &resolved;
-    let problem = build_problem(args)?;
+    let OpenRun {
+        problem,
+        mut optimizer,
+        mut dir,
+        ..
+    } = OpenRun::open(&given.request(), &given.out, given.resume, load_design)?;
     let objective = problem.objective();
-    let checkpoint_path = args.out.join("checkpoint.json");
-    check_grid4_budget(args, objective.dimension())?;
-    if let Some(p) = args.population {
-        let m = args.method_name();
-        if matches!(m, MethodName::NelderMead | MethodName::Hybrid) {
-            bail!(
-                "--population does not apply to {} (it sets its own)",
-                value_name(&m)
-            );
-        }
-        if !(2..=100_000).contains(&p) {
-            bail!("--population {p} is out of range: allowed [2, 100000]");
-        }
-    }
-    let mut optimizer = if args.resume {
-        let cp = Checkpoint::load(&checkpoint_path)
-            .with_context(|| format!("--resume: reading {}", checkpoint_path.display()))?;
-        Optimizer::from_checkpoint(cp)?
-    } else {
-        let budget = match (args.generations, args.budget) {
-            (Some(g), Some(e)) => Budget::generations(g).with_evaluations(e),
-            (Some(g), None) => Budget::generations(g),
-            (None, Some(e)) => Budget::evaluations(e),
-            (None, None) if args.method_name() == MethodName::Grid4 => {
-                Budget::generations(GRID4_DEFAULT_ROUNDS)
-            }
-            (None, None) => Budget::generations(30),
-        };
-        // Individuals are appended to individuals.csv as they come, not kept in the
-        // checkpoint: it holds the search state and the history only.
-        let settings = RunSettings::new(args.seed_value(), budget);
-        Optimizer::new(objective, method(args, objective.dimension()), settings)?
-    };
-    // Everything is checked: only now is anything written.
-    if !args.resume {
-        std::fs::create_dir_all(&args.out)
-            .with_context(|| format!("creating {}", args.out.display()))?;
-        let key_path = args.out.join("run.json");
-        std::fs::write(&key_path, serde_json::to_string_pretty(&run_key(args)?)?)
-            .with_context(|| format!("writing {}", key_path.display()))?;
-    }
+    let args = given;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {
         pool = pool.num_threads(t);
@@ -485,18 +152,7 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
         );
         b
     });
-    let names: Vec<String> = problem
-        .params(&vec![0.5; objective.dimension()])
-        .into_iter()
-        .map(|(k, _)| k)
-        .collect();
-    let mut individuals = IndividualsCsv::open(
-        &args.out.join("individuals.csv"),
-        &format!("generation,seed,fitness,{}", names.join(",")),
-        args.resume.then(|| optimizer.generation()),
-    )?;
     let start = std::time::Instant::now();
-    let mut last_save = start;
     pool.install(|| -> anyhow::Result<()> {
         loop {
             // Within a long generation (a grid4 round) the bar moves by the share evaluated.
@@ -527,26 +183,14 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
                 evaluations = record.evaluations,
                 "generation"
             );
-            individuals.append(optimizer.last_evaluated())?;
-            // The checkpoint holds the whole run: write it at most every CHECKPOINT_EVERY_S of
-            // wall time (a killed run loses at most that much), and always at the end.
-            if last_save.elapsed().as_secs_f64() >= CHECKPOINT_EVERY_S {
-                // The rows of every checkpointed generation are on disk first.
-                std::io::Write::flush(&mut individuals.file)?;
-                optimizer.checkpoint().save(&checkpoint_path)?;
-                last_save = std::time::Instant::now();
-            }
+            dir.after_generation(&optimizer)?;
         }
-        std::io::Write::flush(&mut individuals.file)?;
-        optimizer.checkpoint().save(&checkpoint_path)?;
         Ok(())
     })?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let result = optimizer.result().context("no generation ran")?;
-    let all_failed = result.evaluations > 0 && result.failures.total >= result.evaluations;
-    write_outputs(&args.out, &problem, &result, !all_failed)?;
+    let Finished { result, all_failed } = dir.finish(&optimizer, &problem)?;
     if all_failed {
         eprintln!(
             "error: every one of the {} evaluations failed (first: {}); no best.toml written",
@@ -559,59 +203,18 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
         );
         return Ok(ExitCode::from(1));
     }
-    let params = problem.params(&result.best_genes);
     if args.json {
-        let out = serde_json::json!({
-            "best_fitness": result.best_fitness,
-            "best_genes": result.best_genes,
-            "best_params": params.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect::<serde_json::Map<String, serde_json::Value>>(),
-            "evaluations": result.evaluations,
-            "generations": result.generations,
-            "failures": result.failures.total,
-            "wall_time_s": result.wall_s,
-        });
+        let out = result.summary_json(&problem);
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
         println!(
             "best fitness {:.6} after {} evaluations in {} generations ({:.1} s)",
             result.best_fitness, result.evaluations, result.generations, result.wall_s
         );
-        for (k, v) in &params {
+        for (k, v) in &problem.params(&result.best_genes) {
             println!("  {k:24} {v:.6}");
         }
         println!("wrote {}", args.out.display());
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn write_outputs(
-    dir: &Path,
-    problem: &Problem,
-    result: &polyroll_optimize::RunResult,
-    with_best: bool,
-) -> anyhow::Result<()> {
-    let mut h = String::from("generation,method,best,mean,stdev,evaluations,failures,wall_s\n");
-    for r in &result.history {
-        h.push_str(&format!(
-            "{},{},{},{},{},{},{},{}\n",
-            r.generation,
-            r.method.name(),
-            r.best,
-            r.mean,
-            r.stdev,
-            r.evaluations,
-            r.failures,
-            r.wall_s
-        ));
-    }
-    std::fs::write(dir.join("history.csv"), h)?;
-    if with_best {
-        std::fs::write(
-            dir.join("best.toml"),
-            problem.best_toml(&result.best_genes)?,
-        )?;
-    }
-    let svg = crate::plots::history_svg(&result.history)?;
-    std::fs::write(dir.join("history.svg"), svg)?;
-    Ok(())
 }

@@ -2,14 +2,12 @@
 
 mod figure4;
 mod heatmap;
-mod history;
 mod play;
 mod servos;
 mod trajectory;
 
 pub use figure4::{Figure4, figure4_svg};
 pub use heatmap::{MapData, map_svg};
-pub use history::history_svg;
 pub use play::play_svg;
 pub use servos::servos_svg;
 pub use trajectory::trajectory_svg;

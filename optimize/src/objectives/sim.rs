@@ -178,6 +178,20 @@ impl SimObjective {
         Ok(Self::new(base, genes, score))
     }
 
+    /// The design the genes are applied to.
+    pub fn base(&self) -> &Config {
+        &self.base
+    }
+
+    /// The objective's name, as [`SimObjective::for_kind`] takes it.
+    pub fn kind(&self) -> &'static str {
+        match self.score {
+            SimScore::Nominal => "sim",
+            SimScore::Robust(_) => "robust",
+            SimScore::Prototype(..) => "prototype",
+        }
+    }
+
     /// The genes.
     pub fn genes(&self) -> &[ConfigGene] {
         &self.genes
@@ -200,6 +214,52 @@ impl SimObjective {
     }
 }
 
+impl SimObjective {
+    /// The conditions one evaluation rolls out: 1 for `sim`, one per `[robust]` scenario
+    /// (the order of [`scenarios`]) otherwise. A distributed run evaluates each (genome,
+    /// condition) on its own and folds them with [`SimObjective::fold`].
+    pub fn conditions(&self) -> usize {
+        match &self.score {
+            SimScore::Nominal => 1,
+            SimScore::Robust(r) | SimScore::Prototype(r, _) => {
+                r.friction.len() * r.dt.len() * r.moving_mass_scale.len() * r.frame_mass_scale.len()
+            }
+        }
+    }
+
+    /// The fitness of `genes` under condition `k` (< [`SimObjective::conditions`]).
+    pub fn evaluate_condition(&self, genes: &[f64], k: usize) -> Result<f64, String> {
+        if k >= self.conditions() {
+            return Err(format!(
+                "condition {k} is out of range: allowed [0, {}]",
+                self.conditions() - 1
+            ));
+        }
+        let config = self.config(genes)?;
+        match &self.score {
+            SimScore::Nominal => Self::fitness(&config),
+            SimScore::Robust(r) => Self::fitness(&scenarios(&config, r)[k]),
+            SimScore::Prototype(r, hw) => prototype_fitness(&scenarios(&config, r)[k], hw),
+        }
+    }
+
+    /// One evaluation's fitness from its conditions' in order: the one value for `sim`; for
+    /// the worst-case scores the least (`f64::min`, so a NaN condition is passed over), or
+    /// the first failure. Bit for bit what [`Objective::evaluate`] gives.
+    pub fn fold(
+        &self,
+        conditions: impl IntoIterator<Item = Result<f64, String>>,
+    ) -> Result<f64, String> {
+        let mut conditions = conditions.into_iter();
+        match self.score {
+            SimScore::Nominal => conditions
+                .next()
+                .unwrap_or_else(|| Err("no condition evaluated".into())),
+            _ => conditions.try_fold(f64::INFINITY, |worst, f| Ok(worst.min(f?))),
+        }
+    }
+}
+
 impl Objective for SimObjective {
     fn dimension(&self) -> usize {
         self.genes.len()
@@ -208,15 +268,13 @@ impl Objective for SimObjective {
     fn evaluate(&self, genes: &[f64], _rng_seed: u64) -> Result<f64, String> {
         let config = self.config(genes)?;
         match &self.score {
-            SimScore::Nominal => Self::fitness(&config),
-            SimScore::Robust(r) => scenarios(&config, r)
-                .iter()
-                .try_fold(f64::INFINITY, |worst, c| Ok(worst.min(Self::fitness(c)?))),
-            SimScore::Prototype(r, hw) => scenarios(&config, r)
-                .iter()
-                .try_fold(f64::INFINITY, |worst, c| {
-                    Ok(worst.min(prototype_fitness(c, hw)?))
-                }),
+            SimScore::Nominal => self.fold([Self::fitness(&config)]),
+            SimScore::Robust(r) => self.fold(scenarios(&config, r).iter().map(Self::fitness)),
+            SimScore::Prototype(r, hw) => self.fold(
+                scenarios(&config, r)
+                    .iter()
+                    .map(|c| prototype_fitness(c, hw)),
+            ),
         }
     }
 }

@@ -1,13 +1,22 @@
 //! The optimizer's history, like the report's Figure 9: best and mean fitness per generation.
 
+use crate::error::{OptimizeError, Result};
+use crate::record::GenerationRecord;
 use plotters::prelude::*;
-use polyroll_optimize::GenerationRecord;
 
 /// Renders the history as SVG text.
-pub fn history_svg(history: &[GenerationRecord]) -> anyhow::Result<String> {
+pub fn history_svg(history: &[GenerationRecord]) -> Result<String> {
     let mut svg = String::new();
+    draw(history, &mut svg).map_err(|e| OptimizeError::Run(format!("history.svg: {e}")))?;
+    Ok(svg)
+}
+
+fn draw(
+    history: &[GenerationRecord],
+    svg: &mut String,
+) -> std::result::Result<(), Box<dyn std::error::Error>> {
     {
-        let root = SVGBackend::with_string(&mut svg, (800, 400)).into_drawing_area();
+        let root = SVGBackend::with_string(svg, (800, 400)).into_drawing_area();
         root.fill(&WHITE)?;
         let n = history.len().max(2) as f64;
         let vals: Vec<f64> = history
@@ -55,5 +64,5 @@ pub fn history_svg(history: &[GenerationRecord]) -> anyhow::Result<String> {
             .draw()?;
         root.present()?;
     }
-    Ok(svg)
+    Ok(())
 }
