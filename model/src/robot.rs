@@ -158,6 +158,7 @@ impl Robot {
         )?;
         b.add_contact(frame, ground, config.ground.friction, 0.0)?;
         let (mut drive, mut moving_mass, mut mass_id) = (None, None, None);
+        let mut sag_at_start = 0.0;
         if let (Some(m), Some(d)) = (&config.mass, &config.drive) {
             if m.radius >= r_i {
                 return Err(ModelError::range(
@@ -198,7 +199,10 @@ impl Robot {
                 }
                 _ => sag,
             };
+            // Placed at its rest point once the drive exists (below): the rest point turns with
+            // the frame (a slope) and with the drive's reference (a heading).
             let start = frame_pos + centre + ellipse.offset(0.0) - DVec3::new(0.0, 0.0, start_sag);
+            sag_at_start = start_sag;
             let strings = m.suspension == "strings";
             let mass = b.add_body(
                 Body::point_mass(
@@ -271,7 +275,11 @@ impl Robot {
             moving_mass = Some((m.mass, m.radius));
             mass_id = Some(mass);
         }
-        let (model, state) = b.build();
+        let (model, mut state) = b.build();
+        if let (Some(d), Some(m)) = (&drive, mass_id) {
+            state.bodies[m.0].position =
+                d.rest_point(0.0, &state) - DVec3::new(0.0, 0.0, sag_at_start);
+        }
         Ok(Self {
             config: config.clone(),
             geometry,

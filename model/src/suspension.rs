@@ -27,7 +27,28 @@ pub trait StringLengths: Send + Sync + std::fmt::Debug {
     /// in m: the same quantity as the drive-derived L_i(t) of the module docs (string only, the
     /// spring excluded; a negative value acts as 0). `out.len()` is the number of anchors.
     fn lengths(&self, t: f64, out: &mut [f64]);
+
+    /// The rates dL_i/dt at `t`, m/s, into `out` (for the strings' damper). The default is the
+    /// central difference of [`StringLengths::lengths`] over +-RATE_STEP_S: exact for lengths
+    /// linear in t, 0 for lengths held over a step (the co-simulation's horns).
+    fn rates(&self, t: f64, out: &mut [f64]) {
+        let (mut stack, mut heap) = ([0.0f64; STACK_STRINGS], Vec::new());
+        let before: &mut [f64] = if out.len() <= STACK_STRINGS {
+            &mut stack[..out.len()]
+        } else {
+            heap.resize(out.len(), 0.0);
+            &mut heap
+        };
+        self.lengths(t - RATE_STEP_S, before);
+        self.lengths(t + RATE_STEP_S, out);
+        for (r, b) in out.iter_mut().zip(before.iter()) {
+            *r = (*r - b) / (2.0 * RATE_STEP_S);
+        }
+    }
 }
+
+/// Half-width of the central difference of [`StringLengths::rates`], s.
+pub const RATE_STEP_S: f64 = 1e-6;
 
 /// A shared external string-length schedule. Two schedules are equal when they are the same
 /// object (`Arc::ptr_eq`).
@@ -220,10 +241,11 @@ impl Drive {
     /// Calls `visit(i, string)` for every taut string i of a strings suspension (stretch > 0),
     /// with the servo-set length L_i(t) from the schedule if there is one, else from the drive
     /// path: the spring in series is stretched by s = |A_i - E_i| - L_i - L_s0 and pulls with
-    /// T = max(0, k_s s + c v) along the string, v the rate at which the anchor and the mass
-    /// centre separate along it. (The damper should act on ds/dt, which also has the servo's
-    /// -dL_i/dt and the exit point's turn with the frame: a known gap, no preset damps its
-    /// strings; `model/tests/unit_suspension.rs` keeps the ignored test that shows it.)
+    /// T = max(0, k_s s + c ds/dt) along the string. The damper acts on the stretch rate
+    /// ds/dt = e . (v_A - v_E) - dL_i/dt: the anchor A and the exit point E separating along
+    /// the string's unit vector e (E turns with the frame's orientation about the mass centre,
+    /// v_E = v_m + w x R u_i r_e), less the servo's reeling rate, so a mass that rides the
+    /// drive path exactly is not dragged. The rates are computed only when c > 0.
     fn each_taut_string(&self, t: f64, state: &State, mut visit: impl FnMut(usize, TautString)) {
         let Suspension::Strings {
             anchors,
@@ -240,8 +262,9 @@ impl Drive {
         };
         let f = &state.bodies[self.frame];
         let m = &state.bodies[self.mass];
-        let (q, _) = self.ellipse.offset_and_velocity(t);
+        let (q, dq) = self.ellipse.offset_and_velocity(t);
         let c = self.centre + q;
+        let damped = *damping > 0.0;
         // Scheduled lengths, if any: into a stack buffer (no allocation per step for up to
         // STACK_STRINGS strings).
         let mut stack = [0.0f64; STACK_STRINGS];
@@ -256,16 +279,41 @@ impl Drive {
             s.0.lengths(t, buffer);
             &*buffer
         });
+        let mut rate_stack = [0.0f64; STACK_STRINGS];
+        let mut rate_heap = Vec::new();
+        let scheduled_rates: Option<&[f64]> = match (schedule, damped) {
+            (Some(s), true) => {
+                let buffer: &mut [f64] = if anchors.len() <= STACK_STRINGS {
+                    &mut rate_stack[..anchors.len()]
+                } else {
+                    rate_heap.resize(anchors.len(), 0.0);
+                    &mut rate_heap
+                };
+                s.0.rates(t, buffer);
+                Some(&*buffer)
+            }
+            _ => None,
+        };
         for (i, (a, u)) in anchors.iter().zip(exits).enumerate() {
             // Servo-set string length: scheduled, or for the drive path (frame coordinates).
-            let string = match scheduled {
-                Some(lengths) => lengths[i],
-                None => {
-                    (*a - c - *u * *exit_radius).length() - rest_length - pretension / stiffness
+            // (L_i, dL_i/dt): scheduled, or for the drive path (frame coordinates), where
+            // L_i = |A_i - c - u_i r_e| - L_s0 - T0 / k_s and dL_i/dt = -e_i . dq/dt.
+            let servo = *a - c - *u * *exit_radius;
+            let (string, string_rate) = match (scheduled, scheduled_rates) {
+                (Some(lengths), rates) => (lengths[i], rates.map_or(0.0, |r| r[i])),
+                (None, _) => {
+                    let l = servo.length();
+                    let rate = if damped && l > 1e-12 {
+                        -servo.dot(dq) / l
+                    } else {
+                        0.0
+                    };
+                    (l - rest_length - pretension / stiffness, rate)
                 }
             };
+            let arm = f.orientation * (*u * *exit_radius);
             let aw = f.position + f.orientation * *a;
-            let ew = m.position + f.orientation * (*u * *exit_radius);
+            let ew = m.position + arm;
             let d = aw - ew;
             let len = d.length();
             if len < 1e-12 {
@@ -273,9 +321,15 @@ impl Drive {
             }
             let dir = d / len;
             let stretch = len - string.max(0.0) - rest_length;
-            let rel_speed =
-                dir.dot(f.velocity + f.angular_velocity.cross(aw - f.position) - m.velocity);
-            let tension = (stiffness * stretch + damping * rel_speed).max(0.0);
+            // A string reeled out to a negative length acts as 0: it no longer moves.
+            let reeling = if string > 0.0 { string_rate } else { 0.0 };
+            let stretch_rate = if damped {
+                let w = f.angular_velocity;
+                dir.dot(f.velocity + w.cross(aw - f.position) - m.velocity - w.cross(arm)) - reeling
+            } else {
+                0.0
+            };
+            let tension = (stiffness * stretch + damping * stretch_rate).max(0.0);
             if stretch <= 0.0 {
                 continue;
             }

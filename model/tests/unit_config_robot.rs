@@ -483,10 +483,6 @@ fn manual_icosahedron_stiffness_is_the_listing() {
 /// slope gamma = 10 deg, where the frame starts turned by R = R_y(gamma), a mass with p0 =
 /// (0.05, 0, 0) should start at x_f + R_y(gamma) p0 - (0, 0, m g / k).
 #[test]
-#[ignore = "bug: Robot::build starts the mass at x_f + p0 + q(0) - sag with p0 unturned, while \
-            the rest point of `body`/`strings` (and `seed` without world_fixed_rest_point) turns \
-            with the frame (R_y(slope)) but not with the heading reference: on a slope the mass \
-            starts (R - I) p0 off its rest point (8.7 mm here); see the report"]
 fn the_mass_starts_below_its_rest_point_on_a_slope() {
     let r = build(
         BASE,

@@ -456,9 +456,6 @@ offset = [0.05, 0.0]
 /// moving the mass along -x at w r2 = 0.2 m/s through the centre, c = 4 N s/m: each string
 /// pulls with T0 = 5 N, net 0.
 #[test]
-#[ignore = "bug: the strings' damping uses d|A - E|/dt (the mass's speed relative to the \
-            anchor) instead of the stretch rate ds/dt = d|A - E|/dt - dL_i/dt, so a mass riding \
-            the drive path is dragged with 2 c |dq/dt| = 1.6 N; see the report"]
 fn strings_damping_is_idle_on_the_drive_path() {
     let e = Ellipse {
         phi: FRAC_PI_2,
@@ -494,4 +491,122 @@ fn strings_damping_is_idle_on_the_drive_path() {
     let (on_mass, _, _, max_t, _) = d.forces(0.0, &s);
     close_v("no drag on the drive path", on_mass, DVec3::ZERO);
     close("tension", max_t, 5.0);
+}
+
+/// The drive path's lengths L_i(t) = |A_i - c(t) - u_i r_e| - L_s0 - T0 / k_s, handed back as a
+/// schedule (whose rates are the central difference of its lengths).
+#[derive(Debug)]
+struct DrivePathLengths {
+    anchors: Vec<DVec3>,
+    exits: Vec<DVec3>,
+    exit_radius: f64,
+    offset: f64,
+    ellipse: Ellipse,
+}
+
+impl StringLengths for DrivePathLengths {
+    fn lengths(&self, t: f64, out: &mut [f64]) {
+        let (q, _) = self.ellipse.offset_and_velocity(t);
+        for ((o, a), u) in out.iter_mut().zip(&self.anchors).zip(&self.exits) {
+            *o = (*a - q - *u * self.exit_radius).length() - self.offset;
+        }
+    }
+}
+
+/// The damper's stretch rate counts the servo's reeling and the exit points' turn with the
+/// frame: (1) a mass off the drive path on a turning, moving frame feels the same damped
+/// force whether the lengths come from the drive (dL/dt = -e . dq/dt in closed form) or from
+/// a schedule of the same lengths (dL/dt by central difference); (2) that force differs from
+/// the undamped one by c ds/dt per string, with ds/dt the numerical rate of the stretch
+/// |A - E| - L - L_s0 along the motion (the state advanced by +-1e-6 s).
+#[test]
+fn strings_damping_acts_on_the_stretch_rate() {
+    let anchors = vec![
+        DVec3::new(0.2, 0.05, 0.0),
+        DVec3::new(-0.2, 0.0, 0.03),
+        DVec3::new(0.0, 0.0, 0.2),
+    ];
+    let exits: Vec<DVec3> = anchors.iter().map(|a| a.normalize()).collect();
+    let e = Ellipse {
+        phi: 0.4,
+        ..ellipse(9.0, 0.03, 0.02, 0.0)
+    };
+    let (k, l0, t0, re) = (100.0, 0.03, 5.0, 0.04);
+    let strings = |c: f64, schedule: Option<StringSchedule>| Drive {
+        suspension: Suspension::Strings {
+            anchors: anchors.clone(),
+            exits: exits.clone(),
+            exit_radius: re,
+            stiffness: k,
+            rest_length: l0,
+            pretension: t0,
+            damping: c,
+            schedule,
+        },
+        centre: DVec3::ZERO,
+        ellipse: e.clone(),
+        frame: 0,
+        mass: 1,
+        face_reference: None,
+    };
+    let schedule = StringSchedule(Arc::new(DrivePathLengths {
+        anchors: anchors.clone(),
+        exits: exits.clone(),
+        exit_radius: re,
+        offset: l0 + t0 / k,
+        ellipse: e.clone(),
+    }));
+    let t = 0.37;
+    let frame = BodyState {
+        velocity: DVec3::new(0.1, -0.05, 0.02),
+        angular_velocity: DVec3::new(0.3, 1.1, -0.4),
+        orientation: DQuat::from_rotation_y(0.3),
+        ..BodyState::at(DVec3::new(0.01, 0.0, 0.3))
+    };
+    let mass = BodyState {
+        velocity: DVec3::new(-0.2, 0.15, 0.05),
+        ..BodyState::at(DVec3::new(0.02, -0.01, 0.31))
+    };
+    let s = state(t, frame, mass);
+    let c = 3.0;
+    let drive = strings(c, None).forces(t, &s).0;
+    let scheduled = strings(c, Some(schedule)).forces(t, &s).0;
+    assert!(
+        (drive - scheduled).length() <= 1e-6,
+        "drive {drive} vs schedule {scheduled}"
+    );
+    // Each string's stretch along the motion, by central difference of the state.
+    let at = |dt: f64| {
+        let f = BodyState {
+            position: frame.position + dt * frame.velocity,
+            orientation: DQuat::from_scaled_axis(dt * frame.angular_velocity) * frame.orientation,
+            ..frame
+        };
+        let m = BodyState {
+            position: mass.position + dt * mass.velocity,
+            ..mass
+        };
+        let (q, _) = e.offset_and_velocity(t + dt);
+        anchors
+            .iter()
+            .zip(&exits)
+            .map(|(a, u)| {
+                let string = (*a - q - *u * re).length() - l0 - t0 / k;
+                let d =
+                    (f.position + f.orientation * *a) - (m.position + f.orientation * (*u * re));
+                (d.length() - string - l0, d.normalize())
+            })
+            .collect::<Vec<_>>()
+    };
+    let (before, now, after) = (at(-1e-6), at(0.0), at(1e-6));
+    let mut want = strings(0.0, None).forces(t, &s).0;
+    for ((b, n), a) in before.iter().zip(&now).zip(&after) {
+        assert!(n.0 > 0.0, "every string taut here");
+        let rate = (a.0 - b.0) / 2e-6;
+        want += c * rate * n.1;
+    }
+    assert!(
+        (drive - want).length() <= 1e-5 * want.length().max(1.0),
+        "damped {drive} vs undamped + c ds/dt {want}"
+    );
 }
