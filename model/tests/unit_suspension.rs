@@ -544,7 +544,7 @@ fn strings_damping_acts_on_the_stretch_rate() {
             schedule,
         },
         centre: DVec3::ZERO,
-        ellipse: e.clone(),
+        ellipse: e,
         frame: 0,
         mass: 1,
         face_reference: None,
@@ -554,7 +554,7 @@ fn strings_damping_acts_on_the_stretch_rate() {
         exits: exits.clone(),
         exit_radius: re,
         offset: l0 + t0 / k,
-        ellipse: e.clone(),
+        ellipse: e,
     }));
     let t = 0.37;
     let frame = BodyState {
