@@ -263,8 +263,26 @@ impl Drive {
         let f = &state.bodies[self.frame];
         let m = &state.bodies[self.mass];
         let (q, dq) = self.ellipse.offset_and_velocity(t);
-        let c = self.centre + q;
         let damped = *damping > 0.0;
+        // The target c(t) the servos set the strings for, frame coordinates: p0 + q(t) in the
+        // drive's axes, which for a face or heading reference (a controller with a sensor)
+        // are not the frame's: c = R_f^T O (p0 + q), O from `drive_orientation`. Its rate
+        // R_f^T O dq/dt, less w_b x c where O does not turn with the frame (the heading's
+        // world-fixed turn, w_b the frame's angular velocity in its own axes).
+        // (The frame's own axes, without a face reference, exactly: no rotation round trip.)
+        let (c, dc) = if self.face_reference.is_none() {
+            (self.centre + q, dq)
+        } else {
+            let (o, turns) = self.drive_orientation(f, true);
+            let to_frame = f.orientation.conjugate() * o;
+            let c = to_frame * (self.centre + q);
+            let dc = if turns {
+                to_frame * dq
+            } else {
+                to_frame * dq - (f.orientation.conjugate() * f.angular_velocity).cross(c)
+            };
+            (c, dc)
+        };
         // Scheduled lengths, if any: into a stack buffer (no allocation per step for up to
         // STACK_STRINGS strings).
         let mut stack = [0.0f64; STACK_STRINGS];
@@ -297,14 +315,14 @@ impl Drive {
         for (i, (a, u)) in anchors.iter().zip(exits).enumerate() {
             // Servo-set string length: scheduled, or for the drive path (frame coordinates).
             // (L_i, dL_i/dt): scheduled, or for the drive path (frame coordinates), where
-            // L_i = |A_i - c - u_i r_e| - L_s0 - T0 / k_s and dL_i/dt = -e_i . dq/dt.
+            // L_i = |A_i - c - u_i r_e| - L_s0 - T0 / k_s and dL_i/dt = -e_i . dc/dt.
             let servo = *a - c - *u * *exit_radius;
             let (string, string_rate) = match (scheduled, scheduled_rates) {
                 (Some(lengths), rates) => (lengths[i], rates.map_or(0.0, |r| r[i])),
                 (None, _) => {
                     let l = servo.length();
                     let rate = if damped && l > 1e-12 {
-                        -servo.dot(dq) / l
+                        -servo.dot(dc) / l
                     } else {
                         0.0
                     };

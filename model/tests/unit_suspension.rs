@@ -610,3 +610,65 @@ fn strings_damping_acts_on_the_stretch_rate() {
         "damped {drive} vs undamped + c ds/dt {want}"
     );
 }
+
+/// The strings follow the drive's reference (a face sensor, or a face sensor and a compass), as
+/// the spring suspensions do: for the prototype's 12 strings and every reference, whatever
+/// face the frame rests on (random orientations), a mass at the drive's rest point (world, as
+/// `rest_point` places it) finds every string at its pretension T0 = 5 N: the servos set the
+/// lengths for that point. For the face and heading references the point differs from the
+/// frame-fixed one once the frame has turned.
+#[test]
+fn strings_follow_the_drive_reference() {
+    let mut moved = 0;
+    for reference in ["frame", "face", "heading"] {
+        let c = preset(
+            "prototype-icosahedron",
+            &[
+                format!("drive.reference=\"{reference}\""),
+                "drive.r1=0.05".into(),
+                "drive.offset=[0.02, -0.01]".into(),
+            ],
+        )
+        .unwrap();
+        let r = Robot::build(&c).unwrap();
+        let d = r.drive.clone().unwrap();
+        let frame_fixed = Robot::build(
+            &preset(
+                "prototype-icosahedron",
+                &["drive.r1=0.05".into(), "drive.offset=[0.02, -0.01]".into()],
+            )
+            .unwrap(),
+        )
+        .unwrap()
+        .drive
+        .unwrap();
+        for i in 0..20 {
+            // Spread poses: axes on a golden-angle spiral, angles and times stepping on.
+            let (z, a) = (1.0 - (2 * i + 1) as f64 / 20.0, i as f64 * 2.399_963);
+            let axis = DVec3::new(
+                (1.0 - z * z).sqrt() * a.cos(),
+                (1.0 - z * z).sqrt() * a.sin(),
+                z,
+            );
+            let t = 1.0 + 0.077 * i as f64;
+            let mut s = r.state.clone();
+            s.time = t;
+            s.bodies[r.frame.0].orientation = DQuat::from_axis_angle(axis, 0.3 * (i + 1) as f64);
+            s.bodies[r.frame.0].position = DVec3::new(0.3, -0.1, 0.25);
+            let rest = d.rest_point(t, &s);
+            s.bodies[r.mass.unwrap().0] = BodyState::at(rest);
+            let mut tensions = vec![0.0; 12];
+            d.string_tensions(t, &s, &mut tensions);
+            for (i, tension) in tensions.iter().enumerate() {
+                close(&format!("{reference}: string {i}"), *tension, 5.0);
+            }
+            if (frame_fixed.rest_point(t, &s) - rest).length() > 1e-3 {
+                moved += 1;
+            }
+        }
+    }
+    assert!(
+        moved >= 30,
+        "the face and heading references moved the target in {moved} of 40 poses"
+    );
+}

@@ -71,3 +71,25 @@ fn a_drive_beyond_the_strings_travel_has_no_schedule() {
     let score = prototype_fitness(&c, &PrototypeHardware::default()).unwrap();
     assert!(score <= -40.0, "{score}");
 }
+
+/// The prototype objective scores the servos' one fixed loop: a design whose drive turns with a
+/// sensor (face or heading reference) is refused with the field and the allowed value, not
+/// scored as if the loop could follow it; the strings suspension is required.
+#[test]
+fn the_prototype_objective_refuses_what_a_fixed_loop_cannot_play() {
+    use polyroll_optimize::objectives::SimObjective;
+    for reference in ["face", "heading"] {
+        let c = prototype(&[&format!("drive.reference=\"{reference}\"")]);
+        let e = SimObjective::for_kind(c, "prototype", None).unwrap_err();
+        assert!(
+            e.contains(&format!(
+                "drive.reference is \"{reference}\", it must be \"frame\""
+            )),
+            "{e}"
+        );
+    }
+    assert!(SimObjective::for_kind(prototype(&[]), "prototype", None).is_ok());
+    let body = preset("seed-matlab-single", &[]).unwrap();
+    let e = SimObjective::for_kind(body, "prototype", None).unwrap_err();
+    assert!(e.contains("mass.suspension is \"body\""), "{e}");
+}

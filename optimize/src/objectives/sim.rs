@@ -164,6 +164,17 @@ impl SimObjective {
                         suspension.unwrap_or("none")
                     ));
                 }
+                let reference = base
+                    .drive
+                    .as_ref()
+                    .map_or("frame", |d| d.reference.as_str());
+                if reference != "frame" {
+                    return Err(format!(
+                        "--objective prototype: drive.reference is {reference:?}, it must be \
+                         \"frame\" (the servos play one fixed loop: the prototype has no \
+                         sensor to turn it face by face; try the robust objective)"
+                    ));
+                }
                 SimScore::Prototype(
                     base.robust.clone().unwrap_or_default(),
                     PrototypeHardware::default(),
