@@ -33,12 +33,7 @@ pub trait StringLengths: Send + Sync + std::fmt::Debug {
     /// linear in t, 0 for lengths held over a step (the co-simulation's horns).
     fn rates(&self, t: f64, out: &mut [f64]) {
         let (mut stack, mut heap) = ([0.0f64; STACK_STRINGS], Vec::new());
-        let before: &mut [f64] = if out.len() <= STACK_STRINGS {
-            &mut stack[..out.len()]
-        } else {
-            heap.resize(out.len(), 0.0);
-            &mut heap
-        };
+        let before = scratch(&mut stack, &mut heap, out.len());
         self.lengths(t - RATE_STEP_S, before);
         self.lengths(t + RATE_STEP_S, out);
         for (r, b) in out.iter_mut().zip(before.iter()) {
@@ -63,6 +58,21 @@ impl PartialEq for StringSchedule {
 
 /// Strings whose scheduled lengths fit in a stack buffer (more fall back to a heap buffer).
 const STACK_STRINGS: usize = 64;
+
+/// A buffer of `n` values: the front of `stack` (no allocation in a step) when they fit, else
+/// `heap` resized.
+fn scratch<'a>(
+    stack: &'a mut [f64; STACK_STRINGS],
+    heap: &'a mut Vec<f64>,
+    n: usize,
+) -> &'a mut [f64] {
+    if n <= STACK_STRINGS {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, 0.0);
+        heap
+    }
+}
 
 /// Which suspension model, with its parameters.
 #[derive(Debug, Clone, PartialEq)]
@@ -288,12 +298,7 @@ impl Drive {
         let mut stack = [0.0f64; STACK_STRINGS];
         let mut heap = Vec::new();
         let scheduled: Option<&[f64]> = schedule.as_ref().map(|s| {
-            let buffer: &mut [f64] = if anchors.len() <= STACK_STRINGS {
-                &mut stack[..anchors.len()]
-            } else {
-                heap.resize(anchors.len(), 0.0);
-                &mut heap
-            };
+            let buffer = scratch(&mut stack, &mut heap, anchors.len());
             s.0.lengths(t, buffer);
             &*buffer
         });
@@ -301,12 +306,7 @@ impl Drive {
         let mut rate_heap = Vec::new();
         let scheduled_rates: Option<&[f64]> = match (schedule, damped) {
             (Some(s), true) => {
-                let buffer: &mut [f64] = if anchors.len() <= STACK_STRINGS {
-                    &mut rate_stack[..anchors.len()]
-                } else {
-                    rate_heap.resize(anchors.len(), 0.0);
-                    &mut rate_heap
-                };
+                let buffer = scratch(&mut rate_stack, &mut rate_heap, anchors.len());
                 s.0.rates(t, buffer);
                 Some(&*buffer)
             }
