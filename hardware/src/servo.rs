@@ -115,6 +115,44 @@ impl ServoSpec {
         }
     }
 
+    /// The servos of a hardware sweep by name, each at 11.1 V unloaded, from the ROBOTIS
+    /// e-Manual's figures at 12 V (`reference/hardware.md`; verify before use):
+    /// - `ax12`: AX-12+ / AX-12A, 59 rpm, 1.5 N m, 9-12 V, 254:1;
+    /// - `ax18a`: AX-18A, 97 rpm, 1.8 N m, 9-12 V, 254:1 (the same protocol and 300 deg horn);
+    /// - `mx28`: MX-28 with Protocol 1.0 firmware, 55 rpm, 2.5 N m, 10-14.8 V, 193:1.
+    ///
+    /// Assumed: the MX-28 keeps the AX's position units here (1024 ticks over 300 deg); its
+    /// 4096 ticks over 360 deg would only refine the goals, while a sweep compares the speed
+    /// and torque ceilings, which this spec sets.
+    pub fn named(name: &str) -> Result<Self, HardwareError> {
+        let base = ServoParams::default();
+        let params = match name {
+            "ax12" => base,
+            "ax18a" => ServoParams {
+                no_load_speed_rpm: 97.0,
+                stall_torque_nm: 1.8,
+                ..base
+            },
+            "mx28" => ServoParams {
+                no_load_speed_rpm: 55.0,
+                stall_torque_nm: 2.5,
+                min_supply_voltage_v: 10.0,
+                max_supply_voltage_v: 14.8,
+                gear_ratio: 193.0,
+                ..base
+            },
+            other => {
+                return Err(HardwareError::InvalidSchedule {
+                    reason: format!("servo {other:?}: allowed {}", Self::NAMES.join(", ")),
+                });
+            }
+        };
+        Self::new(params)
+    }
+
+    /// The names [`ServoSpec::named`] takes.
+    pub const NAMES: [&'static str; 3] = ["ax12", "ax18a", "mx28"];
+
     /// The same servo at another supply voltage, in V (within the allowed supply range).
     pub fn with_supply_voltage(self, supply_voltage_v: f64) -> Result<Self, HardwareError> {
         Self::new(ServoParams {

@@ -240,3 +240,44 @@ fn servo_params_load_from_json_and_are_validated() {
     assert!(serde_json::from_str::<SpeedUnits>("0").is_err());
     assert_eq!(serde_json::to_string(&Ticks::MAX).unwrap(), "1023");
 }
+
+/// The sweep's servos carry the e-Manual's figures at 12 V (reference/hardware.md), scaled with
+/// the supply as the DC-motor model scales them: AX-18A 97 rpm and 1.8 N m, MX-28 55 rpm and
+/// 2.5 N m at 12 V; at 11.1 V 89.7 rpm / 1.665 N m and 50.9 rpm / 2.3125 N m. An unknown name
+/// lists the allowed ones.
+#[test]
+fn the_sweep_servos_have_their_datasheet_figures() {
+    for (name, rpm, nm) in [
+        ("ax12", 59.0, 1.5),
+        ("ax18a", 97.0, 1.8),
+        ("mx28", 55.0, 2.5),
+    ] {
+        let s = ServoSpec::named(name).unwrap();
+        assert!(
+            (s.no_load_speed_rpm(12.0).unwrap() - rpm).abs() < 1e-12,
+            "{name}"
+        );
+        assert!((s.no_load_speed_rpm(11.1).unwrap() - rpm * 11.1 / 12.0).abs() < 1e-12);
+        assert_eq!(s.supply_voltage_v(), 11.1);
+        assert!(
+            (s.stall_torque_nm() - nm * 11.1 / 12.0).abs() < 1e-12,
+            "{name}"
+        );
+    }
+    assert_eq!(ServoSpec::named("ax12").unwrap(), ServoSpec::ax12());
+    // The MX-28 takes up to 14.8 V, the AX servos 12 V.
+    assert!(
+        ServoSpec::named("mx28")
+            .unwrap()
+            .with_supply_voltage(14.8)
+            .is_ok()
+    );
+    assert!(
+        ServoSpec::named("ax18a")
+            .unwrap()
+            .with_supply_voltage(14.8)
+            .is_err()
+    );
+    let e = ServoSpec::named("xl320").unwrap_err().to_string();
+    assert!(e.contains("ax12, ax18a, mx28"), "{e}");
+}

@@ -59,6 +59,7 @@ mod error;
 mod evaluate;
 mod gene;
 mod guard;
+pub mod hardware_sweep;
 pub mod methods;
 mod objective;
 pub mod objectives;

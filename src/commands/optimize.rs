@@ -82,6 +82,11 @@ pub struct OptimizeArgs {
     /// run.json (any setting given again must be the same).
     #[arg(long)]
     pub resume: bool,
+    /// With `--objective prototype`: instead of one search, the same search (method, seed,
+    /// budget) on each hardware variant, one change at a time (pulley, 12 V, springs, moving
+    /// mass, AX-18A, MX-28, ideal servos); writes hardware_sweep.csv and hardware_sweep.svg.
+    #[arg(long)]
+    pub hardware_sweep: bool,
     /// Print the result as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -130,6 +135,9 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
     }
     if !given.resume {
         super::output::check_dir("--out", &given.out)?;
+    }
+    if given.hardware_sweep {
+        return hardware_sweep(given);
     }
     let OpenRun {
         problem,
@@ -213,6 +221,91 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
         );
         for (k, v) in &problem.params(&result.best_genes) {
             println!("  {k:24} {v:.6}");
+        }
+        println!("wrote {}", args.out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `--hardware-sweep`: the prototype search on each hardware variant.
+fn hardware_sweep(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
+    use polyroll_optimize::hardware_sweep::{prototype_variants, rows_csv, sweep};
+    let request = args.request();
+    if request.objective() != "prototype" {
+        bail!("--hardware-sweep needs --objective prototype");
+    }
+    if args.resume || args.genes.is_some() {
+        bail!(
+            "--hardware-sweep takes neither --resume nor --genes (it searches the prototype's drive genes anew per variant)"
+        );
+    }
+    let base = load_design(&request).map_err(anyhow::Error::msg)?;
+    // The checks of a prototype run (strings, frame reference, the method's settings).
+    let check = polyroll_optimize::run_files::Problem::build(&request, Some(base.clone()))?;
+    request.check(check.objective().dimension())?;
+    let mass = base.mass.as_ref().context("a [mass] section")?;
+    let stiffness = mass
+        .strings
+        .as_ref()
+        .context("a [mass.strings] section")?
+        .spring_stiffness;
+    let variants = prototype_variants(stiffness, mass.mass)?;
+    let settings = polyroll_optimize::RunSettings::new(request.seed(), request.budget());
+    let method = request.method()?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = args.threads {
+        pool = pool.num_threads(t);
+    }
+    let pool = pool.build().context("starting the worker threads")?;
+    let quiet = args.quiet;
+    let rows = pool.install(|| {
+        sweep(&base, &variants, &method, &settings, |i, r| {
+            if !quiet {
+                eprintln!(
+                    "{}/{} {}: best worst-case fitness {:.3} ({} evaluations, {:.1} s)",
+                    i + 1,
+                    variants.len(),
+                    r.name,
+                    r.best_fitness,
+                    r.evaluations,
+                    r.wall_s
+                );
+            }
+        })
+    })?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    std::fs::write(args.out.join("hardware_sweep.csv"), rows_csv(&rows))?;
+    std::fs::write(
+        args.out.join("hardware_sweep.svg"),
+        crate::plots::hardware_sweep_svg(&rows)?,
+    )?;
+    if args.json {
+        let out: Vec<serde_json::Value> = rows
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "variant": r.name,
+                    "change": r.change,
+                    "best_worst_case_fitness": r.best_fitness,
+                    "rolls": r.rolls(),
+                    "evaluations": r.evaluations,
+                    "best_params": r.best_params.iter().map(|(k, v)| (k.clone(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
+                })
+            })
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&out)?);
+    } else {
+        println!("| variant | change | best worst-case fitness | rolls |");
+        println!("|---|---|---:|---|");
+        for r in &rows {
+            println!(
+                "| {} | {} | {:.3} | {} |",
+                r.name,
+                r.change,
+                r.best_fitness,
+                if r.rolls() { "yes" } else { "no" }
+            );
         }
         println!("wrote {}", args.out.display());
     }

@@ -11,7 +11,7 @@ use crate::objective::Objective;
 use polyroll_hardware::servo::ServoSpec;
 use polyroll_hardware::servo_model::ControlSettings;
 use polyroll_hardware::{
-    DrivePath, Feasibility, Schedule, ScheduleOptions, StringGeometry, co_simulate,
+    DrivePath, Feasibility, Schedule, ScheduleOptions, StringGeometry, StringMapping, co_simulate,
 };
 use polyroll_model::config::{MassValue, RobustConfig};
 use polyroll_model::{Config, Robot, rollout};
@@ -34,14 +34,17 @@ pub struct PrototypeHardware {
     pub steps_per_cycle: usize,
     /// The servo (its supply voltage sets the ceilings).
     pub servo: ServoSpec,
+    /// String length to horn angle: the report's Eq. 13, or a pulley.
+    pub mapping: StringMapping,
 }
 
 impl Default for PrototypeHardware {
-    /// Four poses a cycle on AX-12+ servos at 11.1 V.
+    /// Four poses a cycle on AX-12+ servos at 11.1 V, strings mapped by Eq. 13.
     fn default() -> Self {
         Self {
             steps_per_cycle: 4,
             servo: ServoSpec::ax12(),
+            mapping: StringMapping::ReportEq13,
         }
     }
 }
@@ -70,6 +73,7 @@ pub fn prototype_fitness(config: &Config, hw: &PrototypeHardware) -> Result<f64,
     let mut options = ScheduleOptions::new(geometry.string_count()).map_err(|e| e.to_string())?;
     options.steps_per_cycle = hw.steps_per_cycle;
     options.servo = hw.servo;
+    options.mapping = hw.mapping;
     let excess = |need: f64, limit: f64| (need / (PROTOTYPE_MARGIN * limit) - 1.0).max(0.0);
     // String travel: the largest range of one anchor-to-exit length over a period.
     let n = geometry.string_count();

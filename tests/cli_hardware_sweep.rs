@@ -1,0 +1,51 @@
+//! `polyroll optimize --objective prototype --hardware-sweep`: one row per hardware variant in
+//! hardware_sweep.csv and a bar in hardware_sweep.svg; refused for any other objective.
+
+mod common;
+
+use common::{polyroll, scratch};
+
+#[test]
+fn the_sweep_writes_its_table_and_figure() {
+    let dir = scratch("hwsweep");
+    let d = dir.to_string_lossy().into_owned();
+    let (code, out, err) = polyroll(&[
+        "optimize",
+        "--objective",
+        "prototype",
+        "--preset",
+        "prototype-icosahedron",
+        "--set",
+        "sim.duration=0.3",
+        "--hardware-sweep",
+        "--budget",
+        "4",
+        "--population",
+        "4",
+        "--quiet",
+        "--out",
+        &d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(dir.join("hardware_sweep.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 12, "{csv}");
+    assert!(out.contains("| ideal-servos |"), "{out}");
+    let svg = std::fs::read_to_string(dir.join("hardware_sweep.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("mx28"));
+    let (code, _, err) = polyroll(&[
+        "optimize",
+        "--objective",
+        "robust",
+        "--preset",
+        "prototype-icosahedron",
+        "--hardware-sweep",
+        "--out",
+        &format!("{d}-robust"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("--hardware-sweep needs --objective prototype"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
