@@ -1,5 +1,6 @@
-//! `polyroll optimize --objective prototype --hardware-sweep`: one row per hardware variant in
-//! hardware_sweep.csv and a bar in hardware_sweep.svg; refused for any other objective.
+//! The prototype's hardware figures from the CLI: `optimize --objective prototype --hardware-sweep`
+//! (one row per hardware variant in hardware_sweep.csv and a bar in hardware_sweep.svg; refused
+//! for any other objective) and `schedule --plot` (intended beside executed).
 
 mod common;
 
@@ -47,5 +48,33 @@ fn the_sweep_writes_its_table_and_figure() {
         err.contains("--hardware-sweep needs --objective prototype"),
         "{err}"
     );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `schedule --plot` of a strings design shows the co-simulated horns beside the goals and the
+/// executed peak speeds beside those needed; with `--no-closed-loop` only the goals.
+#[test]
+fn the_schedule_plot_shows_intended_and_executed() {
+    let dir = scratch("schedplot");
+    std::fs::create_dir_all(&dir).unwrap();
+    for (extra, executed) in [(None, true), (Some("--no-closed-loop"), false)] {
+        let svg = dir.join(format!("plot-{executed}.svg"));
+        let s = svg.to_string_lossy().into_owned();
+        let mut args = vec![
+            "schedule",
+            "--preset",
+            "prototype-icosahedron",
+            "--allow-infeasible",
+            "--plot",
+            &s,
+            "--json",
+        ];
+        args.extend(extra);
+        let (code, _, err) = polyroll(&args);
+        assert!(code == 0 || code == 1, "{err}");
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert_eq!(text.contains("peak speed executed"), executed);
+        assert_eq!(text.contains("executed (lines)"), executed);
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -226,3 +226,40 @@ struct Counts {
     max_load_torque_nm: f64,
     max_goal_error_ticks: f64,
 }
+
+/// The horns over the last whole schedule cycle of a co-simulation (`co_simulate` with the
+/// schedule's own servo and the default compliance): (time in the cycle, s, from the cycle's
+/// first command; each servo's horn position, ticks), one sample per model step. The cycle's
+/// time matches the schedule's step times (step j at j T / K). For the intended-vs-executed
+/// plot of `schedule --plot`.
+pub fn executed_cycle(
+    robot: &Robot,
+    schedule: &Schedule,
+) -> Result<Vec<(f64, Vec<f64>)>, HardwareError> {
+    let mut log = HornLog::new();
+    co_simulate(
+        robot,
+        schedule,
+        &schedule.options().servo,
+        ControlSettings::default(),
+        Some(&mut log),
+    )?;
+    let (start, period) = (schedule.start_drive_time_s(), schedule.period_s());
+    let end = log.last().map_or(start, |(t, _)| *t);
+    let cycles = ((end - start) / period).floor();
+    if cycles < 1.0 {
+        return Err(HardwareError::InvalidSchedule {
+            reason: format!(
+                "sim.duration = {} s holds no whole schedule cycle after its first command at \
+                 {start:.3} s (period {period:.3} s)",
+                robot.config.sim.duration
+            ),
+        });
+    }
+    let from = start + (cycles - 1.0) * period;
+    Ok(log
+        .into_iter()
+        .filter(|(t, _)| *t >= from && *t <= from + period)
+        .map(|(t, horns)| (t - from, horns))
+        .collect())
+}

@@ -63,6 +63,8 @@ pub struct DesignSchedule {
     pub report: ScheduleReport,
     /// The servo model.
     pub servo: ServoSpec,
+    /// The robot the schedule was built for (with its strings).
+    pub robot: Robot,
 }
 
 /// The strings (one servo each) `config` has, or is given for the kinematics with
@@ -117,5 +119,6 @@ pub fn schedule_design(
         schedule,
         report,
         servo: options.servo,
+        robot,
     })
 }

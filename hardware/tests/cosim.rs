@@ -96,3 +96,57 @@ fn the_real_servo_lags_more_than_an_unloadable_one() {
     );
     assert!(real.outcome.mass_contained, "{real:?}");
 }
+
+/// `executed_cycle` (the plot's horns): the last whole cycle of the co-simulation, its times
+/// from 0 to the period. For a slow schedule (3 rad/s, 4 steps a cycle, well within the speed
+/// ceiling) the servos reach each goal within its step: at every step's end (j T / K, j = 1..K)
+/// each horn is inside the compliance ramp around that step's goal; a
+/// duration without a whole cycle is an error naming sim.duration.
+#[test]
+fn the_executed_cycle_is_the_last_whole_cycle_and_reaches_slow_goals() {
+    use polyroll_hardware::executed_cycle;
+    let robot = prototype(&["drive.omega=3.0", "sim.duration=8"]);
+    let slow = schedule(&robot, 4, 1);
+    let cycle = executed_cycle(&robot, &slow).unwrap();
+    let period = slow.period_s();
+    let (first, last) = (cycle.first().unwrap().0, cycle.last().unwrap().0);
+    assert!((0.0..2e-3).contains(&first), "{first}");
+    assert!(last <= period && last > period - 2e-3, "{last} vs {period}");
+    assert!(cycle.windows(2).all(|w| w[1].0 > w[0].0));
+    let steps = slow.steps();
+    let k = steps.len();
+    let mut worst = 0.0f64;
+    for j in 1..=k {
+        let t = j as f64 * period / k as f64;
+        let (_, horns) = cycle
+            .iter()
+            .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+            .unwrap();
+        for (h, goal) in horns.iter().zip(&steps[j % k].goals) {
+            worst = worst.max((h - f64::from(goal.get())).abs());
+        }
+    }
+    // Within the compliance ramp (the margin, 1 tick, plus the slope, 32) the torque and so
+    // the speed fall toward the goal, and the strings' load slows the horn further: a horn
+    // ends a slow step inside that ramp, not a move away (the moves are longer than it, so a
+    // cycle misaligned by a step would fail).
+    let longest = (0..k)
+        .flat_map(|j| {
+            steps[j]
+                .goals
+                .iter()
+                .zip(&steps[(j + 1) % k].goals)
+                .map(|(a, b)| (f64::from(a.get()) - f64::from(b.get())).abs())
+        })
+        .fold(0.0f64, f64::max);
+    assert!(longest > 66.0, "moves of {longest} ticks cannot tell");
+    assert!(
+        worst <= 33.0,
+        "a horn ends a slow step {worst} ticks from its goal, beyond the compliance ramp"
+    );
+    let short = prototype(&["drive.omega=3.0", "sim.duration=2.5"]);
+    let e = executed_cycle(&short, &schedule(&short, 4, 1))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("sim.duration"), "{e}");
+}

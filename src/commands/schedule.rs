@@ -13,7 +13,7 @@ use super::source::ConfigSource;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use polyroll_hardware::{
-    Schedule, ScheduleReport, ScheduleRequest, ServoId, ServoSpec, schedule_design,
+    DesignSchedule, Schedule, ScheduleRequest, ServoId, ServoSpec, schedule_design,
     schedule_to_csv, schedule_to_hex_dump, schedule_to_motion, schedule_to_syncwrite_bytes,
     string_count,
 };
@@ -83,7 +83,9 @@ pub struct ScheduleArgs {
     /// Write the export and exit 0 even if the servos are too slow for it.
     #[arg(long)]
     pub allow_infeasible: bool,
-    /// Also write the servo positions over one cycle and the speeds needed as SVG.
+    /// Also write the servo positions over one cycle and the speeds needed as SVG; for a strings
+    /// design (closed loop run), with the co-simulated horns of the last whole cycle: executed
+    /// positions over the goals, executed peak speeds beside those needed.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<std::path::PathBuf>,
     /// Skip the closed-loop rollouts (faster).
@@ -130,22 +132,12 @@ pub fn parse_ids(text: &str) -> anyhow::Result<Vec<ServoId>> {
         .collect()
 }
 
-/// The design's schedule and its report (the closed loop run unless `closed_loop` is false).
-pub struct Built {
-    /// The schedule.
-    pub schedule: Schedule,
-    /// Its feasibility (and closed-loop) report.
-    pub report: ScheduleReport,
-    /// The servo model it was checked against.
-    pub servo: ServoSpec,
-}
-
 /// Loads the design and cuts its schedule as `shape` says.
 pub fn build(
     source: &ConfigSource,
     shape: &ScheduleShape,
     closed_loop: bool,
-) -> anyhow::Result<Built> {
+) -> anyhow::Result<DesignSchedule> {
     let config = source.load()?;
     if let Some(servos) = shape.servos {
         let count = string_count(&config, shape.exit_radius)?;
@@ -167,12 +159,7 @@ pub fn build(
         no_speed_control: shape.no_speed_control,
         closed_loop,
     };
-    let built = schedule_design(&config, &request)?;
-    Ok(Built {
-        schedule: built.schedule,
-        report: built.report,
-        servo: built.servo,
-    })
+    Ok(schedule_design(&config, &request)?)
 }
 
 /// Runs the command.
@@ -188,16 +175,25 @@ pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
     if let Some(f) = &args.plot {
         super::output::check_file("--plot", f)?;
     }
-    let Built {
+    let DesignSchedule {
         schedule,
         report,
         servo,
+        robot,
     } = build(&args.source, &args.shape, !args.no_closed_loop)?;
     let write = report.feasible || args.allow_infeasible;
     if let Some(path) = args.plot.as_ref().filter(|_| write) {
+        // With the closed loop run (a strings design), the horns as the co-simulated servos
+        // moved them over the last whole cycle, beside the goals.
+        let executed = report
+            .closed_loop
+            .is_some()
+            .then(|| polyroll_hardware::executed_cycle(&robot, &schedule))
+            .transpose()?;
         let svg = crate::plots::servos_svg(
             &schedule,
             servo.speed_ceiling_units(),
+            executed.as_deref(),
             "AX-12+ schedule: one cycle",
         )?;
         std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))?;
