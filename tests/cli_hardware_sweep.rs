@@ -78,3 +78,26 @@ fn the_schedule_plot_shows_intended_and_executed() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A strings design whose drive a sensor turns (face or heading reference) has no servo
+/// schedule: refused in one line naming the field and the allowed value.
+#[test]
+fn a_sensor_turned_strings_drive_has_no_schedule() {
+    for reference in ["face", "heading"] {
+        let set = format!("drive.reference=\"{reference}\"");
+        let (code, _, err) = polyroll(&[
+            "schedule",
+            "--preset",
+            "prototype-icosahedron",
+            "--set",
+            &set,
+        ]);
+        assert_eq!(code, 2, "{err}");
+        assert!(
+            err.contains(&format!("drive.reference = \"{reference}\""))
+                && err.contains("allowed \"frame\""),
+            "{err}"
+        );
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}

@@ -101,6 +101,7 @@ pub fn co_simulate(
     settings: ControlSettings,
     mut log: Option<&mut HornLog>,
 ) -> Result<CoSimReport, HardwareError> {
+    crate::design::fixed_loop_reference(&robot.config)?;
     let playback = ServoPlayback::for_robot(schedule, robot)?;
     let offset = string_offset_m(robot)?;
     let n = playback.servo_count();

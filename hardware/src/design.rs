@@ -83,6 +83,9 @@ pub fn schedule_design(
         .mass
         .as_ref()
         .is_some_and(|m| m.suspension == "strings");
+    if has_strings {
+        fixed_loop_reference(config)?;
+    }
     let config = with_string_suspension(config, request.exit_radius_m)?;
     let robot = Robot::build(&config)?;
     let geometry = StringGeometry::from_robot(&robot)?;
@@ -121,4 +124,20 @@ pub fn schedule_design(
         servo: options.servo,
         robot,
     })
+}
+
+/// A strings design's servos play one fixed loop in the frame's axes: a drive turned by a
+/// sensor (`drive.reference` face or heading) cannot be a schedule, and its closed loop would
+/// not be the design's.
+pub fn fixed_loop_reference(config: &Config) -> Result<(), HardwareError> {
+    match config.drive.as_ref().map(|d| d.reference.as_str()) {
+        Some(r) if r != "frame" => Err(HardwareError::InvalidSchedule {
+            reason: format!(
+                "drive.reference = {r:?}: a servo schedule is one fixed loop in the frame's \
+                 axes (allowed \"frame\"); a face or heading reference needs a sensor and a \
+                 controller that picks the poses by face"
+            ),
+        }),
+        _ => Ok(()),
+    }
 }

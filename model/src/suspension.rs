@@ -450,6 +450,7 @@ impl Drive {
             Suspension::Strings { .. } => true,
         };
         let (o, _) = self.drive_orientation(f, rotates);
-        f.position + o * (self.centre + self.ellipse.offset(t))
+        // (x_f + O p0) + O q(t): with O the identity, exactly x_f + p0 + q(t) as summed before.
+        (f.position + o * self.centre) + o * self.ellipse.offset(t)
     }
 }

@@ -9,8 +9,9 @@
 //!
 //! (optimizer) => ask -> (genes, seed)... ; tell(fitness...) ; ... ; finish -> (result, optimizer)
 
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, Sender, channel};
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
 use crate::error::{OptimizeError, Result};
@@ -74,6 +75,10 @@ pub struct AskTell {
     thread: Option<JoinHandle<()>>,
     pending: Option<usize>,
     done: Option<Box<(Result<RunResult>, Optimizer)>>,
+    /// Set when the caller gives up (drop, or finish before the end): the run thread's
+    /// remaining batches score as failures, and its observer is not called again, so nothing
+    /// it writes (a run's folder) records generations that were never evaluated.
+    cancelled: Arc<AtomicBool>,
 }
 
 impl AskTell {
@@ -95,8 +100,16 @@ impl AskTell {
             asks: Mutex::new(ask_tx.clone()),
             tells: Mutex::new(tell_rx),
         };
+        let cancelled = Arc::new(AtomicBool::new(false));
+        let stop = Arc::clone(&cancelled);
         let thread = std::thread::spawn(move || {
-            let result = optimizer.run_with(&remote, &mut observer);
+            let result = optimizer.run_with(&remote, |progress| {
+                if stop.load(Ordering::SeqCst) {
+                    ControlFlow::Break(())
+                } else {
+                    observer(progress)
+                }
+            });
             let _ = ask_tx.send(FromRun::Done(Box::new((result, optimizer))));
         });
         Self {
@@ -105,6 +118,7 @@ impl AskTell {
             thread: Some(thread),
             pending: None,
             done: None,
+            cancelled,
         }
     }
 
@@ -161,6 +175,13 @@ impl AskTell {
     /// Waits for the run to end (ask until None first) and returns its result and the
     /// optimizer (history, checkpoint, best).
     pub fn finish(mut self) -> (Result<RunResult>, Optimizer) {
+        if self.done.is_none() {
+            self.cancelled.store(true, Ordering::SeqCst);
+        }
+        // A batch asked and not told fails, or the run thread would wait for it forever.
+        if let (Some(n), Some(t)) = (self.pending.take(), &self.tells) {
+            let _ = t.send(vec![Err("not evaluated".into()); n]);
+        }
         while self.done.is_none() {
             // Whatever is still asked fails: the run ends with those scored as failures.
             match self.asks.recv() {
@@ -185,7 +206,9 @@ impl AskTell {
 impl Drop for AskTell {
     fn drop(&mut self) {
         // Closing the tell channel fails the run thread's pending and later batches, so it
-        // ends instead of waiting forever.
+        // ends instead of waiting forever; cancelled first, so its observer records none of
+        // them.
+        self.cancelled.store(true, Ordering::SeqCst);
         self.tells.take();
         if let Some(thread) = self.thread.take() {
             while let Ok(msg) = self.asks.recv() {

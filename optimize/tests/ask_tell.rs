@@ -131,3 +131,49 @@ fn ask_tell_refuses_a_wrong_tell_and_ends_when_dropped() {
     assert!(at.tell(vec![]).is_err(), "a tell without an ask");
     drop(at); // the run thread ends instead of waiting forever
 }
+
+/// A caller that gives up (drops the run mid-generation, or finishes it early) gets no
+/// generation recorded after it: the run thread's remaining batches fail, and the observer
+/// (which writes a run's folder) is not called for them. Generations told in full are.
+#[test]
+fn a_run_given_up_records_no_generation_it_did_not_evaluate() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let f = Rosenbrock::new(3).unwrap();
+    for finish_early in [false, true] {
+        let settings = RunSettings::new(5, Budget::generations(6));
+        let method = Method::Cmaes(polyroll_optimize::CmaesParams {
+            population: Some(6),
+            ..Default::default()
+        });
+        let optimizer = Optimizer::new(&f, method, settings).unwrap();
+        let observed = Arc::new(AtomicUsize::new(0));
+        let seen = Arc::clone(&observed);
+        let mut run = AskTell::start_observing(optimizer, move |_| {
+            seen.fetch_add(1, Ordering::SeqCst);
+            std::ops::ControlFlow::Continue(())
+        });
+        // Two generations told in full, then a batch asked and never told.
+        for _ in 0..2 {
+            let batch = run.ask().unwrap().unwrap();
+            let scores = batch.iter().map(|(g, s)| f.evaluate(g, *s)).collect();
+            run.tell(scores).unwrap();
+        }
+        assert!(run.ask().unwrap().is_some());
+        if finish_early {
+            let (_, optimizer) = run.finish();
+            assert_eq!(
+                optimizer.generation(),
+                3,
+                "the third generation ends, failed"
+            );
+        } else {
+            drop(run);
+        }
+        assert_eq!(
+            observed.load(Ordering::SeqCst),
+            2,
+            "finish early: {finish_early}"
+        );
+    }
+}

@@ -93,6 +93,10 @@ def run(out: str, *, resume: bool = False, preset: Optional[str] = None,
         raise ValueError(f"chunk = {chunk} is out of range: allowed [1, inf)")
     if max_retries < 0:
         raise ValueError(f"max_retries = {max_retries} is out of range: allowed [0, inf)")
+    for name, value in (("seed", seed), ("generations", generations), ("budget", budget),
+                        ("population", population)):
+        if value is not None and not 0 <= value < 2 ** 64:
+            raise ValueError(f"{name} = {value} is out of range: allowed [0, 2^64 - 1]")
     if num_cpus is not None and num_cpus < 1:
         raise ValueError(f"num_cpus = {num_cpus} is out of range: allowed [1, inf)")
     r = _polyroll.Run(str(out), resume=resume, preset=preset, config=config,

@@ -106,6 +106,13 @@ impl Run {
             )
         })
         .map_err(value_error)?;
+        // A resumed folder names its objective: one without rollouts has nothing to farm out
+        // (checked before the run's thread starts, so nothing more is written there).
+        if problem.sim().is_none() {
+            return Err(PyValueError::new_err(
+                "--objective analytic runs no rollouts: run it with polyroll optimize",
+            ));
+        }
         let files = Arc::new(Mutex::new(Files {
             dir,
             error: None,

@@ -104,9 +104,14 @@ def test_a_worker_killed_mid_generation_costs_a_retry_not_a_result(connected, re
     # Without retries the same death stops the run: the retry is what saved it.
     os.remove(flag)
     import ray
+    stopped = str(tmp_path / "no-retry")
     with pytest.raises(ray.exceptions.RayError):
-        pd.run(str(tmp_path / "no-retry"), budget=16, evaluate=dies_once, max_retries=0,
-               **SETTINGS)
+        pd.run(stopped, budget=16, evaluate=dies_once, max_retries=0, **SETTINGS)
+    # The stopped run records nothing it did not evaluate: no rows, no checkpoint.
+    import gc
+    gc.collect()
+    assert _read(stopped, "individuals.csv").count("\n") == 1
+    assert not os.path.exists(os.path.join(stopped, "checkpoint.json"))
 
 
 def test_a_resumed_run_continues_bit_for_bit_in_either_tool(connected, reference, cli, tmp_path):
@@ -154,7 +159,24 @@ def test_bad_input_is_a_value_error_with_the_cli_message(connected, cli, tmp_pat
         pd.run(out, objective="analytic")
     with pytest.raises(ValueError, match="chunk = 0 is out of range"):
         pd.run(out, chunk=0, **SETTINGS)
+    with pytest.raises(ValueError, match="seed = -1 is out of range"):
+        pd.run(out, **{**SETTINGS, "seed": -1})
+    missing = str(tmp_path / "no" / "such" / "run")
+    code, _, err = cli("optimize", *FLAGS, "--quiet", "--out", missing)
+    assert code == 2
+    with pytest.raises(ValueError) as e:
+        pd.run(missing, **SETTINGS)
+    assert str(e.value) == err.strip().removeprefix("error: ")
     assert not os.path.exists(out), "bad input wrote a folder"
+    # A folder of the analytic objective is refused on resume, its files left as they were.
+    analytic = str(tmp_path / "analytic")
+    code, _, err = cli("optimize", "--objective", "analytic", "--method", "ga", "--generations",
+                       "2", "--population", "8", "--quiet", "--out", analytic)
+    assert code == 0, err
+    before = {n: _read(analytic, n) for n in ("individuals.csv", "checkpoint.json", "run.json")}
+    with pytest.raises(ValueError, match="analytic runs no rollouts"):
+        pd.run(analytic, resume=True)
+    assert before == {n: _read(analytic, n) for n in before}
 
 
 def test_the_command_line_on_an_existing_cluster(ray_cluster, reference, tmp_path):

@@ -185,11 +185,15 @@ pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
     if let Some(path) = args.plot.as_ref().filter(|_| write) {
         // With the closed loop run (a strings design), the horns as the co-simulated servos
         // moved them over the last whole cycle, beside the goals.
+        // (Goals alone, with a warning, if the duration holds no whole cycle to show.)
         let executed = report
             .closed_loop
             .is_some()
             .then(|| polyroll_hardware::executed_cycle(&robot, &schedule))
-            .transpose()?;
+            .and_then(|r| {
+                r.map_err(|e| eprintln!("warning: --plot shows the goals only: {e}"))
+                    .ok()
+            });
         let svg = crate::plots::servos_svg(
             &schedule,
             servo.speed_ceiling_units(),

@@ -53,6 +53,9 @@ impl OpenRun {
         load: impl Fn(&RunRequest) -> std::result::Result<Config, String>,
     ) -> Result<OpenRun> {
         let key_path = out.join("run.json");
+        if !resume {
+            check_out(out)?;
+        }
         let recorded = resume.then(|| RunKey::load(&key_path)).transpose()?;
         let request = match &recorded {
             Some(key) => given.resumed(key, &key_path)?,
@@ -108,4 +111,30 @@ impl OpenRun {
             dir,
         })
     }
+}
+
+/// A new run's folder: a folder or nothing yet, in a parent folder that exists (the CLI's
+/// `--out` messages).
+fn check_out(out: &Path) -> Result<()> {
+    if out.exists() {
+        if !out.is_dir() {
+            return Err(OptimizeError::Run(format!(
+                "--out {}: exists and is not a folder",
+                out.display()
+            )));
+        }
+        return Ok(());
+    }
+    let parent = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    if !parent.is_dir() {
+        return Err(OptimizeError::Run(format!(
+            "--out {}: its parent folder {} does not exist",
+            out.display(),
+            parent.display()
+        )));
+    }
+    Ok(())
 }
