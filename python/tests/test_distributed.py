@@ -194,3 +194,21 @@ def test_the_command_line_on_an_existing_cluster(ray_cluster, reference, tmp_pat
     assert p.returncode == 2
     # Refused before Ray is reached: one line, the CLI's.
     assert p.stderr.strip() == "error: --population 1 is out of range: allowed [2, 100000]"
+
+
+@pytest.mark.parametrize("objective, preset", [("sim", "octagon-rolling"),
+                                               ("prototype", "prototype-icosahedron")])
+def test_every_robot_objective_gives_the_cli_run(connected, cli, tmp_path, objective, preset):
+    # Short rollouts: the point is the fold and the files, for one condition (sim) and for the
+    # servo-driven co-simulation's eight (prototype).
+    flags = ["--preset", preset, "--objective", objective, "--method", "cmaes", "--seed", "3",
+             "--population", "4", "--budget", "8", "--set", "sim.duration=3"]
+    ref = str(tmp_path / "cli")
+    code, stdout, err = cli("optimize", *flags, "--threads", "2", "--quiet", "--json",
+                            "--out", ref)
+    assert code == 0, err
+    out = str(tmp_path / "ray")
+    summary = pd.run(out, preset=preset, objective=objective, method="cmaes", seed=3,
+                     population=4, budget=8, overrides=["sim.duration=3"])
+    assert _without_wall(summary) == _without_wall(json.loads(stdout))
+    _same_run(ref, out)
