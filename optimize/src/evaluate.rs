@@ -54,6 +54,17 @@ struct Summary {
 }
 
 impl Summary {
+    /// No evaluation yet.
+    fn empty() -> Self {
+        Self {
+            n: 0,
+            mean: 0.0,
+            m2: 0.0,
+            best: (f64::NEG_INFINITY, 0, 0),
+            failures: FailureStats::default(),
+        }
+    }
+
     fn push(&mut self, fitness: f64, index: u64, seed: u64) {
         self.n += 1;
         let delta = fitness - self.mean;
@@ -126,13 +137,7 @@ impl<'a> Generation<'a> {
         let first = self.next_index;
         let d = guard.dimension();
         let blocks = count.div_ceil(BLOCK);
-        let mut total = Summary {
-            n: 0,
-            mean: 0.0,
-            m2: 0.0,
-            best: (f64::NEG_INFINITY, 0, 0),
-            failures: FailureStats::default(),
-        };
+        let mut total = Summary::empty();
         for window in (0..blocks).step_by(WINDOW as usize) {
             let end = (window + WINDOW).min(blocks);
             if guard.batched() {
@@ -148,13 +153,7 @@ impl<'a> Generation<'a> {
                     .collect();
                 let scored = guard.evaluate_batch(&batch);
                 for b in window..end {
-                    let mut s = Summary {
-                        n: 0,
-                        mean: 0.0,
-                        m2: 0.0,
-                        best: (f64::NEG_INFINITY, 0, 0),
-                        failures: FailureStats::default(),
-                    };
+                    let mut s = Summary::empty();
                     for i in b * BLOCK..((b + 1) * BLOCK).min(count) {
                         let k = (i - range.start) as usize;
                         if let Some(failure) = &scored[k].failure {
@@ -171,13 +170,7 @@ impl<'a> Generation<'a> {
                 .into_par_iter()
                 .map(|b| {
                     let mut genes = vec![0.0; d];
-                    let mut s = Summary {
-                        n: 0,
-                        mean: 0.0,
-                        m2: 0.0,
-                        best: (f64::NEG_INFINITY, 0, 0),
-                        failures: FailureStats::default(),
-                    };
+                    let mut s = Summary::empty();
                     for i in b * BLOCK..((b + 1) * BLOCK).min(count) {
                         genome(i, &mut genes);
                         let ind_seed = individual_seed(seed, number, first + i);

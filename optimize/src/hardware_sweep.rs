@@ -12,7 +12,6 @@
 
 use crate::error::{OptimizeError, Result};
 use crate::methods::Method;
-use crate::objective::Objective;
 use crate::objectives::{PrototypeHardware, SimObjective, SimScore, default_prototype_genes};
 use crate::run::optimize;
 use crate::settings::RunSettings;
@@ -152,12 +151,7 @@ pub fn sweep(
     for (i, variant) in variants.iter().enumerate() {
         let objective = variant_objective(base, variant)?;
         let result = optimize(&objective, method.clone(), settings.clone())?;
-        let best_params = objective
-            .genes()
-            .iter()
-            .zip(&result.best_genes)
-            .map(|(g, x)| (g.path.clone(), g.lo + (g.hi - g.lo) * x))
-            .collect();
+        let best_params = objective.params(&result.best_genes);
         let row = HardwareRow {
             name: variant.name.clone(),
             change: variant.change.clone(),
@@ -166,7 +160,6 @@ pub fn sweep(
             evaluations: result.evaluations,
             wall_s: result.wall_s,
         };
-        debug_assert_eq!(objective.dimension(), row.best_params.len());
         done(i, &row);
         rows.push(row);
     }

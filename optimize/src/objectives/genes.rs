@@ -45,6 +45,11 @@ impl ConfigGene {
         GeneSpec::new(self.path.clone(), self.lo, self.hi, unit)
     }
 
+    /// The field's value for gene g in [0, 1]: lo + (hi - lo) g, in the field's unit.
+    pub fn value(&self, g: f64) -> f64 {
+        self.lo + (self.hi - self.lo) * g
+    }
+
     /// Writes `value` (in the field's unit) into `config`.
     pub fn apply(&self, config: &mut Config, value: f64) -> Result<(), String> {
         let need_drive = || format!("gene {} needs a [drive]", self.path);

@@ -193,6 +193,15 @@ impl SimObjective {
         Ok(Self::new(base, genes, score))
     }
 
+    /// (config path, value in its unit) of each gene of `genes` (in [0, 1]).
+    pub fn params(&self, genes: &[f64]) -> Vec<(String, f64)> {
+        self.genes
+            .iter()
+            .zip(genes)
+            .map(|(g, x)| (g.path.clone(), g.value(*x)))
+            .collect()
+    }
+
     /// The design the genes are applied to.
     pub fn base(&self) -> &Config {
         &self.base
@@ -216,7 +225,7 @@ impl SimObjective {
     pub fn config(&self, genes: &[f64]) -> Result<Config, String> {
         let mut c = self.base.clone();
         for (g, x) in self.genes.iter().zip(genes) {
-            g.apply(&mut c, g.lo + (g.hi - g.lo) * x)?;
+            g.apply(&mut c, g.value(*x))?;
         }
         c.validate().map_err(|e| e.to_string())?;
         Ok(c)

@@ -81,12 +81,7 @@ impl Problem {
                 .map(|(k, x)| (k.to_string(), x))
                 .collect()
             }
-            Problem::Sim(o) => o
-                .genes()
-                .iter()
-                .zip(genes)
-                .map(|(g, x)| (g.path.clone(), g.lo + (g.hi - g.lo) * x))
-                .collect(),
+            Problem::Sim(o) => o.params(genes),
         }
     }
 

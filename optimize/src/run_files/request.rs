@@ -108,16 +108,15 @@ impl RunRequest {
     /// setting given here with another value (the error names the flag and both values).
     pub fn resumed(&self, key: &RunKey, path: &Path) -> Result<RunRequest> {
         let recorded = &key.settings;
-        let text = |v: &Option<String>| v.clone();
         let number = |v: Option<u64>| v.map(|v| v.to_string());
         // (flag, given, recorded), in the order the flags are checked.
         let settings = [
             (
                 "--objective",
-                text(&self.objective),
-                text(&recorded.objective),
+                self.objective.clone(),
+                recorded.objective.clone(),
             ),
-            ("--method", text(&self.method), text(&recorded.method)),
+            ("--method", self.method.clone(), recorded.method.clone()),
             ("--seed", number(self.seed), number(recorded.seed)),
             (
                 "--generations",
@@ -130,9 +129,9 @@ impl RunRequest {
                 number(self.population.map(|p| p as u64)),
                 number(recorded.population.map(|p| p as u64)),
             ),
-            ("--genes", text(&self.genes), text(&recorded.genes)),
-            ("--preset", text(&self.preset), text(&recorded.preset)),
-            ("--config", text(&self.config), text(&recorded.config)),
+            ("--genes", self.genes.clone(), recorded.genes.clone()),
+            ("--preset", self.preset.clone(), recorded.preset.clone()),
+            ("--config", self.config.clone(), recorded.config.clone()),
         ];
         let differs = settings
             .into_iter()
