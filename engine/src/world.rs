@@ -416,11 +416,8 @@ impl World {
             }
             self.workspace.sub_start.clone_from(&self.state);
             self.sub_start_works = self.works();
-            self.midpoint_substep(s)?;
-            if !stepping.localize_impacts || impacts >= stepping.max_impacts_per_step {
-                return Ok(());
-            }
-            let Some(closing) = self.closing_features(s) else {
+            let probe = stepping.localize_impacts && impacts < stepping.max_impacts_per_step;
+            let Some(closing) = self.midpoint_substep(s, probe)? else {
                 return Ok(());
             };
             let mut clock = Instant::now();
@@ -437,8 +434,13 @@ impl World {
         }
     }
 
-    /// One midpoint sub-step of `s` seconds from the current state.
-    fn midpoint_substep(&mut self, s: f64) -> Result<(), StepError> {
+    /// One midpoint sub-step of `s` seconds from the current state. With `probe`, a sub-step
+    /// in which a feature closes (found from the midpoint's contacts, before the solve, which
+    /// cannot change them) is abandoned there: the state goes back to the sub-step's start and
+    /// the closing is returned, to be localised. Abandoning it before the solve changes no
+    /// result (the contact memory that the solve would write is part of the state restored),
+    /// and saves the solve of a sub-step that is redone anyway.
+    fn midpoint_substep(&mut self, s: f64, probe: bool) -> Result<Option<Closing>, StepError> {
         let mut clock = Instant::now();
         let t0 = self.state.time;
         self.stats.substeps += 1;
@@ -451,6 +453,12 @@ impl World {
         self.stats.times.contacts_ns += elapsed_ns(&mut clock);
         self.assemble(0.5 * s);
         self.stats.times.assemble_ns += elapsed_ns(&mut clock);
+        if probe {
+            if let Some(closing) = self.closing_features(s) {
+                self.restart_substep();
+                return Ok(Some(closing));
+            }
+        }
         self.solve()?;
         self.stats.times.solve_ns += elapsed_ns(&mut clock);
         self.kick(s);
@@ -460,7 +468,7 @@ impl World {
         self.remember_impulses();
         self.check_after()?;
         self.stats.times.integrate_ns += elapsed_ns(&mut clock);
-        Ok(())
+        Ok(None)
     }
 
     /// The first-order velocity-level step: forces at the start, the impulse at the start
@@ -864,9 +872,10 @@ impl World {
         }
     }
 
-    /// After a sub-step of `s` seconds: the features that were open at its start (gap above
-    /// the tolerance) and closed within it faster than the impact speed, into
-    /// `workspace.closing`; and the bracket of the earliest, g(0) > 0 > g(s).
+    /// At the midpoint of a sub-step of `s` seconds, from its contacts and free velocities:
+    /// the features that were open at its start (gap above the tolerance) and close within it
+    /// faster than the impact speed, into `workspace.closing`; and the earliest one's gap and
+    /// normal speed at the start, and its gap at the end in free flight.
     fn closing_features(&mut self, s: f64) -> Option<Closing> {
         let model = &*self.model;
         let ws = &mut self.workspace;
@@ -921,7 +930,7 @@ impl World {
         self.excluding = true;
         let result = (|| {
             self.restart_substep();
-            self.midpoint_substep(s)?;
+            self.midpoint_substep(s, false)?;
             let (mut t_lo, mut g_lo) = (0.0, closing.gap_start);
             let (mut t_hi, mut g_hi) = (s, self.closing_gap().0);
             if g_hi > tol {
@@ -953,7 +962,7 @@ impl World {
                     .unwrap_or_else(|| (t_lo * g_hi - t_hi * g_lo) / (g_hi - g_lo));
                 let t = t.clamp(t_lo + 1e-4 * (t_hi - t_lo), t_hi - 1e-4 * (t_hi - t_lo));
                 self.restart_substep();
-                self.midpoint_substep(t)?;
+                self.midpoint_substep(t, false)?;
                 let (g, speed) = self.closing_gap();
                 if g.abs() <= tol {
                     return Ok(true);
@@ -985,7 +994,7 @@ impl World {
             // is caught by the impact (if within its reach) or by the next sub-step.
             if side < 0 && t_lo > 0.0 {
                 self.restart_substep();
-                self.midpoint_substep(t_lo)?;
+                self.midpoint_substep(t_lo, false)?;
             }
             Ok(true)
         })();
