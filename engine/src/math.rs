@@ -30,6 +30,14 @@ pub fn tangent_basis(n: DVec3) -> (DVec3, DVec3) {
     (t1, t2)
 }
 
+/// The length of a tangent impulse or velocity (t1, t2): sqrt(a^2 + b^2) without libm's
+/// `hypot`, whose care against overflow costs 5 % of a contact-heavy step. The values are
+/// impulses and velocities far inside (1e-150, 1e150), where the plain form is exact to an ulp.
+#[inline]
+pub fn planar_norm(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
+}
+
 /// The rotation exp([theta]x) as a unit quaternion, theta the rotation vector in rad
 /// (axis * angle). q = (cos |theta|/2, sin |theta|/2 * theta/|theta|).
 #[inline]

@@ -221,6 +221,8 @@ fn elapsed_ns(t: &mut Instant) -> u64 {
 struct Closing {
     gap_start: f64,
     speed_start: Option<f64>,
+    /// Its gap at the sub-step's end in free flight from the midpoint, m: an estimate.
+    gap_end: f64,
 }
 
 impl World {
@@ -695,7 +697,7 @@ impl World {
         .map_err(|(status, iterations)| StepError::ContactSolve {
             step: ws.step_start.step,
             time: self.state.time,
-            status,
+            status: status.into_owned(),
             contacts: ws.contacts.len(),
             iterations,
         })?;
@@ -881,7 +883,7 @@ impl World {
         let ws = &mut self.workspace;
         let tol = model.stepping.gap_tolerance;
         ws.closing.clear();
-        let mut best: Option<(f64, f64, u64)> = None;
+        let mut best: Option<(f64, f64, f64, Option<f64>)> = None;
         for (i, c) in ws.contacts.iter().enumerate() {
             // The cheap tests first: most contacts are resting or separating.
             let u_free = ws.u_free[i];
@@ -900,70 +902,86 @@ impl World {
             if gap_start <= tol {
                 continue;
             }
-            ws.closing.push(c.feature);
-            // The fraction of the sub-step at which the gap closes, on the chord.
-            let at = gap_start / (gap_start - gap_end);
-            if best.is_none_or(|(b, _, _)| at < b) {
-                best = Some((at, gap_start, c.feature));
-            }
-        }
-        best.map(|(_, gap_start, feature)| Closing {
-            gap_start,
-            speed_start: contact::detect::feature_normal_speed(
+            let speed_start = contact::detect::feature_normal_speed(
                 &model.pairs,
                 &model.bodies,
                 &ws.sub_start,
-                feature,
-            ),
+                c.feature,
+            );
+            // Its speed when it touches, on g(t) = g0 + v0 t + a t^2 / 2 with the free
+            // acceleration a = (u_free - v0) / s: v^2 = v0^2 - 2 a g0. Without the support of
+            // the other contacts a is an overestimate, so v is too; a feature that touches
+            // slower than the impact speed even so (a vertex rocking a few um above its face)
+            // is left to the speculative contact, like one whose free speed is below it.
+            if let Some(v0) = speed_start {
+                let a = (u_free - v0) / s;
+                let v2 = v0 * v0 - 2.0 * a * gap_start;
+                let slow = model.stepping.impact_speed;
+                if v2 < slow * slow {
+                    continue;
+                }
+            }
+            ws.closing.push(c.feature);
+            // The fraction of the sub-step at which the gap closes, on the chord.
+            let at = gap_start / (gap_start - gap_end);
+            if best.is_none_or(|(b, ..)| at < b) {
+                best = Some((at, gap_start, gap_end, speed_start));
+            }
+        }
+        best.map(|(_, gap_start, gap_end, speed_start)| Closing {
+            gap_start,
+            gap_end,
+            speed_start,
         })
     }
 
     /// Redoes the sub-step from its start up to the instant t* at which the first of the
-    /// closing features touches: regula falsi (Illinois) on g(t) = the smallest gap of the
-    /// closing features at the end of a sub-step of t seconds, bracketed by g(0) > 0 > g(s).
-    /// The redone sub-steps leave the closing features out of the contact set, so g is the
-    /// smooth motion's and the iteration converges in a few steps. False (and the sub-step
-    /// taken whole, without them) if they do not in fact close within it: the trial's
-    /// straight-line estimate overshoots a vertex that approaches along an arc.
+    /// closing features touches: Newton on g(t) = the smallest gap of the closing features at
+    /// the end of a sub-step of t seconds, with g'(t) their normal speed there, safeguarded by
+    /// regula falsi (Illinois) in the bracket g(0) > 0 > g(s). The redone sub-steps leave the
+    /// closing features out of the contact set, so g is the smooth motion's and Newton
+    /// converges quadratically, usually in two trials.
+    ///
+    /// g(s) starts as the free-flight estimate of the midpoint (`Closing::gap_end`), and is
+    /// computed (by a sub-step of the whole s) only when the iteration needs it: when a trial
+    /// is still open and Newton points beyond s, or the feature stopped approaching. False
+    /// (and that sub-step taken whole, without the features) if they do not in fact close
+    /// within it: the midpoint's straight-line estimate overshoots a vertex that approaches
+    /// along an arc.
     fn localize(&mut self, closing: Closing, s: f64) -> Result<bool, StepError> {
         let tol = self.model.stepping.gap_tolerance;
         self.excluding = true;
         let result = (|| {
-            self.restart_substep();
-            self.midpoint_substep(s, false)?;
             let (mut t_lo, mut g_lo) = (0.0, closing.gap_start);
-            let (mut t_hi, mut g_hi) = (s, self.closing_gap().0);
-            if g_hi > tol {
-                return Ok(false);
-            }
-            // First guess: the root of the quadratic through g(0), g'(0) (the feature's normal
-            // speed at the start) and g(s); then regula falsi.
-            let mut guess = closing.speed_start.and_then(|g1| {
-                let c = (g_hi - g_lo - g1 * s) / (s * s);
-                let t = if c.abs() < 1e-300 {
-                    -g_lo / g1
-                } else {
-                    let disc = g1 * g1 - 4.0 * c * g_lo;
-                    (disc >= 0.0).then(|| {
-                        let q = -0.5 * (g1 - disc.sqrt());
-                        let (r1, r2) = (q / c, g_lo / q);
-                        [r1, r2]
-                            .into_iter()
-                            .filter(|r| *r > 0.0 && *r < s)
-                            .fold(f64::INFINITY, f64::min)
-                    })?
-                };
-                (t.is_finite() && t > 0.0 && t < s).then_some(t)
-            });
+            let (mut t_hi, mut g_hi) = (s, closing.gap_end);
+            // An estimate that does not close by a tolerance is checked first.
+            let mut end_known = false;
+            let mut check_end = g_hi > -tol;
+            let mut guess = (!check_end)
+                .then(|| first_guess(g_lo, closing.speed_start, g_hi, s))
+                .flatten();
             let mut side = 0i32;
             for _ in 0..8 {
-                let t = guess
-                    .take()
-                    .unwrap_or_else(|| (t_lo * g_hi - t_hi * g_lo) / (g_hi - g_lo));
-                let t = t.clamp(t_lo + 1e-4 * (t_hi - t_lo), t_hi - 1e-4 * (t_hi - t_lo));
+                let t = if check_end {
+                    s
+                } else {
+                    let t = guess
+                        .take()
+                        .unwrap_or_else(|| (t_lo * g_hi - t_hi * g_lo) / (g_hi - g_lo));
+                    t.clamp(t_lo + 1e-4 * (t_hi - t_lo), t_hi - 1e-4 * (t_hi - t_lo))
+                };
                 self.restart_substep();
                 self.midpoint_substep(t, false)?;
                 let (g, speed) = self.closing_gap();
+                if check_end {
+                    (check_end, end_known) = (false, true);
+                    if g > tol {
+                        return Ok(false);
+                    }
+                    if side == 0 {
+                        guess = first_guess(g_lo, closing.speed_start, g, s);
+                    }
+                }
                 if g.abs() <= tol {
                     return Ok(true);
                 }
@@ -975,19 +993,20 @@ impl World {
                     side = 1;
                 } else {
                     (t_hi, g_hi) = (t, g);
+                    end_known = true;
                     if side == -1 {
                         g_lo *= 0.5;
                     }
                     side = -1;
                 }
                 // Newton on t with the feature's normal speed g'(t), kept inside the bracket
-                // (else regula falsi): the excluded feature moves smoothly, so it converges
-                // quadratically from the quadratic's first guess.
-                if let Some(v) = speed.filter(|v| *v < 0.0) {
-                    let next = t - g / v;
-                    if next > t_lo && next < t_hi {
-                        guess = Some(next);
-                    }
+                // (else regula falsi).
+                match speed.filter(|v| *v < 0.0).map(|v| t - g / v) {
+                    Some(next) if next > t_lo && next < t_hi => guess = Some(next),
+                    // Still open, and Newton points past the estimated end, or the feature
+                    // no longer approaches: does it close within s at all?
+                    _ if g > 0.0 && !end_known => check_end = true,
+                    _ => {}
                 }
             }
             // Not within tolerance: end on the open side of the bracket, so that the feature
@@ -1085,6 +1104,28 @@ impl World {
     }
 }
 
+/// The first guess of the instant a gap closes within a sub-step of `s` seconds: the root in
+/// (0, s) of the quadratic through g(0) = `g0`, g'(0) = `g1` (the feature's normal speed at
+/// the start, m/s) and g(s) = `gs`.
+fn first_guess(g0: f64, g1: Option<f64>, gs: f64, s: f64) -> Option<f64> {
+    let g1 = g1?;
+    let c = (gs - g0 - g1 * s) / (s * s);
+    let t = if c.abs() < 1e-300 {
+        -g0 / g1
+    } else {
+        let disc = g1 * g1 - 4.0 * c * g0;
+        if disc < 0.0 {
+            return None;
+        }
+        let q = -0.5 * (g1 - disc.sqrt());
+        [q / c, g0 / q]
+            .into_iter()
+            .filter(|r| *r > 0.0 && *r < s)
+            .fold(f64::INFINITY, f64::min)
+    };
+    (t.is_finite() && t > 0.0 && t < s).then_some(t)
+}
+
 /// Whether a contact impulse `l` (n, t1, t2) of body `a` on body `b` holds a pivot: `b` is
 /// static, `a` dynamic, the contact pushes and sticks strictly inside its friction cone.
 #[inline]
@@ -1093,7 +1134,7 @@ fn sticks_on_static(model: &Model, a: usize, b: usize, mu: f64, l: [f64; 3]) -> 
         && model.bodies[a].kind == BodyKind::Dynamic
         && mu > 0.0
         && l[0] > 0.0
-        && l[1].hypot(l[2]) < mu * l[0] * (1.0 - 1e-6)
+        && crate::math::planar_norm(l[1], l[2]) < mu * l[0] * (1.0 - 1e-6)
 }
 
 /// A kinematic body at its prescribed pose and velocity at time `t`.

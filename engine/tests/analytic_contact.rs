@@ -169,3 +169,49 @@ fn prism_tips_only_above_the_analytic_force() {
         );
     }
 }
+
+/// A box dropped flat from rest, its bottom `d` m above the ground: (impacts localised over
+/// 1 s, kinetic energy just before and just after the last one, J).
+fn dropped_box(d: f64, h: f64) -> (u32, [f64; 2]) {
+    let scene = scenes::box_on_ground(1.3, BOX, 0.5).unwrap();
+    let mut state = scene.state.clone();
+    state.bodies[scene.frame.0].position.z += d;
+    let mut w = World::new(scene.model.clone(), state).unwrap();
+    let (mut impacts, mut kinetic) = (0, [f64::NAN; 2]);
+    for _ in 0..(1.0 / h).round() as usize {
+        let stats = w.step(h).unwrap();
+        assert_eq!(stats.not_converged, 0);
+        if stats.impacts > 0 {
+            impacts += stats.impacts;
+            kinetic = stats.impact_kinetic;
+        }
+    }
+    let rest = scene.state.bodies[scene.frame.0].position;
+    let x = w.state().bodies[scene.frame.0].position;
+    assert!((x - rest).length() < 1e-5, "d = {d}, h = {h}: rests {x} vs {rest}");
+    (impacts, kinetic)
+}
+
+#[test]
+fn a_landing_is_localised_only_when_it_touches_faster_than_the_impact_speed() {
+    let slow = polyroll_engine::Stepping::default().impact_speed;
+    for h in STEPS {
+        // Touching at sqrt(2 g d) = 0.63 m/s: the instant is found inside the step, where the
+        // box carries all of m g d, and the plastic impact of its four corners takes it all.
+        let d = 0.02;
+        let (impacts, [before, after]) = dropped_box(d, h);
+        assert_eq!(impacts, 1, "h = {h}");
+        let fall = 1.3 * G * d;
+        assert!(
+            (before - fall).abs() <= 1e-3 * fall,
+            "h = {h}: {before} J before the impact vs m g d = {fall} J"
+        );
+        assert!(after <= 1e-9 * fall, "h = {h}: {after} J after a plastic impact");
+        // A corner a few um up touches at sqrt(2 g d) = 0.01 m/s, below the impact speed,
+        // although its free speed at the end of a 1/60 s step (g h = 0.16 m/s) is above it:
+        // the speculative contact lands it, with no localisation.
+        let d = 5e-6;
+        assert!((2.0 * G * d).sqrt() < slow && G / 60.0 > slow);
+        assert_eq!(dropped_box(d, h).0, 0, "h = {h}");
+    }
+}

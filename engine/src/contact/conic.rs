@@ -39,7 +39,7 @@ pub(crate) struct ConicResult {
     /// Final clarabel status.
     pub status: QpStatus,
     /// Clarabel's status, printed, when it failed.
-    pub failure: Option<(String, u32)>,
+    pub failure: Option<super::Failure>,
     /// Clarabel solves.
     pub fixed_point_iterations: u32,
     /// Interior-point iterations, summed.
@@ -65,7 +65,7 @@ impl BoundedQp for ClarabelQp<'_> {
         bounds: &[f64],
         _accuracy: f64,
         lambda: &mut [f64],
-    ) -> Result<u32, (String, u32)> {
+    ) -> Result<u32, super::Failure> {
         let m = bounds.len();
         self.b.clear();
         self.b.resize(4 * m, 0.0);
@@ -81,7 +81,7 @@ impl BoundedQp for ClarabelQp<'_> {
             SolverStatus::AlmostSolved => QpStatus::AlmostSolved,
             other => {
                 self.status = QpStatus::Failed;
-                return Err((format!("{other:?}"), iterations));
+                return Err((format!("{other:?}").into(), iterations));
             }
         };
         for (l, xi) in lambda.iter_mut().zip(self.solver.solution.x.iter()) {

@@ -45,7 +45,7 @@ pub(crate) trait BoundedQp {
         bounds: &[f64],
         accuracy: f64,
         lambda: &mut [f64],
-    ) -> Result<u32, (String, u32)>;
+    ) -> Result<u32, super::Failure>;
 }
 
 /// Buffers of the fixed point, reused from step to step.
@@ -78,7 +78,7 @@ impl LaggedScratch {
 #[derive(Debug, Default)]
 pub(crate) struct LaggedResult {
     /// The inner solver's failing status and iterations, when it failed.
-    pub failure: Option<(String, u32)>,
+    pub failure: Option<super::Failure>,
     /// QPs solved.
     pub fixed_point_iterations: u32,
     /// Inner iterations, summed.

@@ -24,6 +24,11 @@ pub(crate) mod solve;
 
 use crate::error::{BuildError, check};
 use glam::DVec3;
+use std::borrow::Cow;
+
+/// A solver's failure: its status (static for the engine's own solvers, so that a failure on
+/// the way to the fallback allocates nothing inside `step`) and its iterations.
+pub(crate) type Failure = (Cow<'static, str>, u32);
 
 /// Entry (k, j) of the regularised Delassus operator W = N + R, R = eps diag N, with N dense
 /// column-major of size dim x dim.

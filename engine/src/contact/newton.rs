@@ -97,7 +97,7 @@ pub(crate) fn residual(
             lambda[k + 2] - rho[i] * w[k + 2],
         );
         let b = c.friction * a.max(0.0);
-        let zn = z1.hypot(z2);
+        let zn = crate::math::planar_norm(z1, z2);
         let (p1, p2) = if zn <= b {
             (z1, z2)
         } else if zn > 0.0 {
@@ -196,7 +196,7 @@ pub(crate) fn solve(
                 lambda[k + 2] - rho * s.w[k + 2],
             );
             let b = mu * a.max(0.0);
-            let zn = z1.hypot(z2);
+            let zn = crate::math::planar_norm(z1, z2);
             for j in 0..dim {
                 let e = |row: usize| if j == row { 1.0 } else { 0.0 };
                 let (g1, g2) = if zn <= b && b > 0.0 {

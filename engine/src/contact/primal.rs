@@ -317,7 +317,7 @@ impl BoundedQp for PrimalQp<'_> {
         bounds: &[f64],
         accuracy: f64,
         lambda: &mut [f64],
-    ) -> Result<u32, (String, u32)> {
+    ) -> Result<u32, super::Failure> {
         let tolerance = VELOCITY_TOLERANCE.max(accuracy) * self.scratch.v_scale;
         if !tolerance.is_finite() {
             return Err(("non-finite free contact velocity".into(), 0));

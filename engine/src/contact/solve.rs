@@ -120,7 +120,7 @@ fn guess_from(l: &[f64], mu: f64) -> Guess {
     if l[0] <= 0.0 {
         return Guess::Open;
     }
-    let lt = l[1].hypot(l[2]);
+    let lt = crate::math::planar_norm(l[1], l[2]);
     if mu > 0.0 && lt >= mu * l[0] * (1.0 - 1e-6) {
         Guess::Slide([l[1] / lt, l[2] / lt])
     } else {
@@ -129,7 +129,7 @@ fn guess_from(l: &[f64], mu: f64) -> Guess {
 }
 
 /// A failed clarabel solve: (status, iterations).
-pub(crate) type SolveFailure = (String, u32);
+pub(crate) type SolveFailure = super::Failure;
 
 /// Solves for `lambda` (3 per contact, N s).
 pub(crate) fn solve(
@@ -422,7 +422,7 @@ fn start_in_cones(
             lambda[k..k + 3].copy_from_slice(&warm[i].unwrap_or([0.0; 3]));
         }
         lambda[k] = lambda[k].max(0.0);
-        let lt = lambda[k + 1].hypot(lambda[k + 2]);
+        let lt = crate::math::planar_norm(lambda[k + 1], lambda[k + 2]);
         let bound = c.friction * lambda[k];
         if lt > bound {
             let f = if lt > 0.0 { bound / lt } else { 0.0 };
