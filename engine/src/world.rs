@@ -943,8 +943,9 @@ impl World {
     /// converges quadratically, usually in two trials.
     ///
     /// g(s) starts as the free-flight estimate of the midpoint (`Closing::gap_end`), and is
-    /// computed (by a sub-step of the whole s) only when the iteration needs it: when a trial
-    /// is still open and Newton points beyond s, or the feature stopped approaching. False
+    /// computed (by a sub-step of the whole s) first if that estimate is doubtful, else only
+    /// when the iteration needs it: when a trial is still open and Newton points beyond s, or
+    /// the feature stopped approaching. False
     /// (and that sub-step taken whole, without the features) if they do not in fact close
     /// within it: the midpoint's straight-line estimate overshoots a vertex that approaches
     /// along an arc.
@@ -954,9 +955,13 @@ impl World {
         let result = (|| {
             let (mut t_lo, mut g_lo) = (0.0, closing.gap_start);
             let (mut t_hi, mut g_hi) = (s, closing.gap_end);
-            // An estimate that does not close by a tolerance is checked first.
             let mut end_known = false;
-            let mut check_end = g_hi > -tol;
+            // g(s) is computed first when the estimate does not close by a tolerance, or when
+            // the feature would not close at its present speed: then only the free
+            // acceleration closes it, which the other contacts may carry (a frame pivoting on
+            // its edge toward its next face), and it often does not close in this sub-step.
+            let mut check_end =
+                g_hi > -tol || closing.speed_start.is_none_or(|v0| g_lo + v0 * s > 0.0);
             let mut guess = (!check_end)
                 .then(|| first_guess(g_lo, closing.speed_start, g_hi, s))
                 .flatten();
@@ -1000,8 +1005,10 @@ impl World {
                     side = -1;
                 }
                 // Newton on t with the feature's normal speed g'(t), kept inside the bracket
-                // (else regula falsi).
+                // (else regula falsi). After g(s) is first known, the quadratic through both
+                // ends guesses better than Newton from the far end.
                 match speed.filter(|v| *v < 0.0).map(|v| t - g / v) {
+                    _ if guess.is_some() => {}
                     Some(next) if next > t_lo && next < t_hi => guess = Some(next),
                     // Still open, and Newton points past the estimated end, or the feature
                     // no longer approaches: does it close within s at all?

@@ -188,7 +188,10 @@ fn dropped_box(d: f64, h: f64) -> (u32, [f64; 2]) {
     }
     let rest = scene.state.bodies[scene.frame.0].position;
     let x = w.state().bodies[scene.frame.0].position;
-    assert!((x - rest).length() < 1e-5, "d = {d}, h = {h}: rests {x} vs {rest}");
+    assert!(
+        (x - rest).length() < 1e-5,
+        "d = {d}, h = {h}: rests {x} vs {rest}"
+    );
     (impacts, kinetic)
 }
 
@@ -206,7 +209,10 @@ fn a_landing_is_localised_only_when_it_touches_faster_than_the_impact_speed() {
             (before - fall).abs() <= 1e-3 * fall,
             "h = {h}: {before} J before the impact vs m g d = {fall} J"
         );
-        assert!(after <= 1e-9 * fall, "h = {h}: {after} J after a plastic impact");
+        assert!(
+            after <= 1e-9 * fall,
+            "h = {h}: {after} J after a plastic impact"
+        );
         // A corner a few um up touches at sqrt(2 g d) = 0.01 m/s, below the impact speed,
         // although its free speed at the end of a 1/60 s step (g h = 0.16 m/s) is above it:
         // the speculative contact lands it, with no localisation.
