@@ -61,6 +61,16 @@ pub(crate) struct FastPathResult {
     pub refusal: Option<Refusal>,
 }
 
+/// How long the fast path tries guesses.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Attempts {
+    /// Most guesses.
+    pub max: u32,
+    /// Stop as soon as the only corrections left are turned slip directions (hand them to
+    /// the Newton iteration).
+    pub until_turned: bool,
+}
+
 /// Slip speed, relative to the largest free contact velocity |r|, below which a sliding
 /// contact counts as at rest (impending slip): the Newton iteration's velocity tolerance.
 const IMPENDING_SLIP: f64 = 1e-6;
@@ -70,14 +80,14 @@ const IMPENDING_SLIP: f64 = 1e-6;
 /// on the normal impulses) is from exact Coulomb friction.
 const DIRECTION_TOLERANCE: f64 = 1e-6;
 
-/// Tries up to `max_attempts` guesses, starting from `scratch.guess`. Writes the last attempt's
+/// Tries up to `budget.max` guesses, starting from `scratch.guess`. Writes the last attempt's
 /// impulses to `lambda` (3 per contact) whether accepted or not.
 pub(crate) fn solve(
     n_mat: &[f64],
     r: &[f64],
     contacts: &[Contact],
     regularization: f64,
-    max_attempts: u32,
+    budget: Attempts,
     scratch: &mut FastPathScratch,
     lambda: &mut [f64],
 ) -> FastPathResult {
@@ -92,7 +102,7 @@ pub(crate) fn solve(
     let slip_tol = IMPENDING_SLIP * v_scale;
     let mut attempts = 0;
     let mut refusal = None;
-    while attempts < max_attempts {
+    while attempts < budget.max {
         attempts += 1;
         lambda.iter_mut().for_each(|l| *l = 0.0);
         if !solve_guess(n_mat, r, dim, contacts, regularization, scratch, lambda) {
@@ -101,6 +111,7 @@ pub(crate) fn solve(
         }
         // KKT check; every violation also corrects the guess for the next attempt.
         let mut ok = true;
+        let mut turned_only = true;
         refusal = None;
         for (i, c) in contacts.iter().enumerate() {
             let row = 3 * i;
@@ -117,6 +128,7 @@ pub(crate) fn solve(
                     if w(row) < -v_tol {
                         ok = false;
                         refusal.get_or_insert(Refusal::OpenCloses);
+                        turned_only = false;
                         scratch.guess[i] = Guess::Stick;
                     }
                 }
@@ -124,6 +136,7 @@ pub(crate) fn solve(
                     if ln <= 0.0 {
                         ok = false;
                         refusal.get_or_insert(Refusal::StickPulls);
+                        turned_only = false;
                         scratch.guess[i] = Guess::Open;
                     } else if c.friction > 0.0 {
                         let (t1, t2) = (lambda[row + 1], lambda[row + 2]);
@@ -131,6 +144,7 @@ pub(crate) fn solve(
                         if lt >= c.friction * ln * (1.0 - 1e-12) {
                             ok = false;
                             refusal.get_or_insert(Refusal::StickSlides);
+                            turned_only = false;
                             scratch.guess[i] = Guess::Slide([t1 / lt, t2 / lt]);
                         }
                     }
@@ -139,6 +153,7 @@ pub(crate) fn solve(
                     if ln <= 0.0 {
                         ok = false;
                         refusal.get_or_insert(Refusal::SlidePulls);
+                        turned_only = false;
                         scratch.guess[i] = Guess::Open;
                         continue;
                     }
@@ -151,6 +166,7 @@ pub(crate) fn solve(
                     } else if along >= -v_tol {
                         ok = false;
                         refusal.get_or_insert(Refusal::SlideSticks);
+                        turned_only = false;
                         scratch.guess[i] = Guess::Stick;
                     } else if (p1 * p1 + p2 * p2).sqrt() > DIRECTION_TOLERANCE * speed {
                         ok = false;
@@ -166,6 +182,13 @@ pub(crate) fn solve(
                 attempts,
                 refusal: None,
             };
+        }
+        // A turned slip direction is a continuous correction: iterated here it converges
+        // only linearly (each attempt a new LU), where the Newton iteration that follows
+        // converges quadratically from this attempt. The other corrections are discrete
+        // (a mode changes) and usually finish within an attempt or two.
+        if budget.until_turned && turned_only {
+            break;
         }
     }
     FastPathResult {

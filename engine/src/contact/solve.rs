@@ -14,7 +14,7 @@
 //!    reported as not converged (a counted warning, not an abort).
 
 use super::conic::{ConicResult, ConicSolver};
-use super::fast_path::{self, FastPathScratch, Guess};
+use super::fast_path::{self, Attempts, FastPathScratch, Guess};
 use super::lagged::{self, LaggedScratch};
 use super::newton::{self, NewtonScratch};
 use super::primal::{PrimalQp, PrimalScratch};
@@ -96,12 +96,21 @@ fn gather(n_mat: &[f64], r: &[f64], contacts: &[Contact], s: &mut SolveScratch) 
     }
 }
 
-/// Most active-set guesses of the fast path from the warm start: a right guess, or one
-/// correction, is the common case; beyond that the Newton iteration is cheaper.
-const FIRST_GUESS_ATTEMPTS: u32 = 4;
+/// Active-set guesses of the fast path from the warm start: a right guess, or one discrete
+/// correction, is the common case; beyond that, or for a turned slip direction, the Newton
+/// iteration is cheaper (measured: a turned direction's guesses cost the icosahedron gait's
+/// solves at 1/60 s a fifth of their instructions).
+const FIRST_GUESS: Attempts = Attempts {
+    max: 4,
+    until_turned: true,
+};
 
-/// Most active-set guesses of the fast path from Newton's modes.
-const FAST_PATH_ATTEMPTS: u32 = 20;
+/// Active-set guesses of the fast path from Newton's modes, after it stalled: there the
+/// direction's fixed point is what finishes it.
+const POLISH: Attempts = Attempts {
+    max: 20,
+    until_turned: false,
+};
 
 /// Most semismooth Newton steps before the primal lagged cone takes over: a converging
 /// iteration takes 3-5 (quadratic near the answer); one that has not converged by 10 is
@@ -185,7 +194,7 @@ pub(crate) fn solve(
             r,
             contacts,
             params.regularization,
-            FIRST_GUESS_ATTEMPTS,
+            FIRST_GUESS,
             &mut scratch.fast,
             lambda,
         );
@@ -240,7 +249,7 @@ pub(crate) fn solve(
                     r,
                     contacts,
                     params.regularization,
-                    FAST_PATH_ATTEMPTS,
+                    POLISH,
                     &mut scratch.fast,
                     lambda,
                 );
