@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Instructions per step of every preset, counted by valgrind's callgrind: a measure of the
+engine's cost that does not move with the machine's load or clock (steps/s on this VM vary by
+30 % from run to run and by 3x between sessions; the instruction count of a rollout is the
+same on every run).
+
+Runs `stage_profile PRESET DT 30` under `valgrind --tool=callgrind` with each given build of
+the example, for every preset at 1 ms and 1/60 s, and prints the markdown rows: instructions
+per step in `World::step` and in its contact solves, and the sub-steps and solves per step.
+
+    cargo build --release -p polyroll-model --example stage_profile
+    git worktree add /tmp/base BASE
+    (cd /tmp/base && cargo build --release -p polyroll-model --example stage_profile)
+    python3 docs/instruction_counts.py /tmp/base/target/release/examples/stage_profile \\
+        target/release/examples/stage_profile
+
+(needs valgrind; about 10 s a rollout.)
+"""
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+PRESETS = ["octagon-rolling", "icosahedron-rolling", "seed-octagon-table4",
+           "seed-icosahedron-manual", "prototype-icosahedron", "seed-matlab-single"]
+
+
+def inclusive(out_file, symbol):
+    """The inclusive instruction count of the first function whose name ends with `symbol`."""
+    text = subprocess.run(["callgrind_annotate", "--inclusive=yes", out_file],
+                          capture_output=True, text=True, check=True).stdout
+    for line in text.splitlines():
+        m = re.match(r"\s*([\d,]+) ", line)
+        if m and re.search(re.escape(symbol) + r" \[", line):
+            return int(m.group(1).replace(",", ""))
+    return 0
+
+
+def measure(binary, preset, dt):
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "callgrind.out")
+        printed = subprocess.run(
+            ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", binary, preset,
+             dt, "30"], capture_output=True, text=True, check=True).stdout
+        steps = int(re.search(r"(\d+) steps:", printed).group(1))
+        sub = re.search(r"substeps ([\d.]+), solves ([\d.]+)", printed)
+        return {
+            "step": inclusive(out, "World::step") / steps,
+            "solve": inclusive(out, "contact::solve::solve") / steps,
+            "substeps": float(sub.group(1)),
+            "solves": float(sub.group(2)),
+        }
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    before, after = sys.argv[1], sys.argv[2]
+    print("| preset | h | instructions/step before | now | of which solves before | now "
+          "| sub-steps/step before | now | solves/step before | now |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for preset in PRESETS:
+        for dt, label in [("0.001", "1 ms"), ("1/60", "1/60 s")]:
+            b, a = measure(before, preset, dt), measure(after, preset, dt)
+            print("| %s | %s | %.0f | %.0f | %.0f | %.0f | %.2f | %.2f | %.2f | %.2f |" % (
+                preset, label, b["step"], a["step"], b["solve"], a["solve"],
+                b["substeps"], a["substeps"], b["solves"], a["solves"]))
+            sys.stdout.flush()
+
+
+if __name__ == "__main__":
+    main()
