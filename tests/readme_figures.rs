@@ -9,6 +9,10 @@ mod common;
 
 use common::polyroll;
 
+/// Held by each regenerator over its read, change and write of README.md: the harness runs the
+/// two in parallel, and the later write would otherwise drop the earlier one's changes.
+static README_WRITE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn readme() -> String {
     std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap()
 }
@@ -407,6 +411,7 @@ fn the_readme_tables_are_what_simulate_prints() {
 #[test]
 #[ignore]
 fn regenerate_readme_tables() {
+    let _one_at_a_time = README_WRITE.lock().unwrap_or_else(|e| e.into_inner());
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/README.md");
     let mut text = readme();
     for (heading, _, cells) in TABLES {
@@ -597,6 +602,7 @@ fn the_validation_figures_are_what_validate_prints() {
 #[test]
 #[ignore]
 fn regenerate_validation_figures() {
+    let _one_at_a_time = README_WRITE.lock().unwrap_or_else(|e| e.into_inner());
     let (table, rows) = validate_run();
     std::fs::write(
         concat!(env!("CARGO_MANIFEST_DIR"), "/docs/validation_results.md"),
