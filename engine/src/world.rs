@@ -945,10 +945,9 @@ impl World {
     /// g(s) starts as the free-flight estimate of the midpoint (`Closing::gap_end`), and is
     /// computed (by a sub-step of the whole s) first if that estimate is doubtful, else only
     /// when the iteration needs it: when a trial is still open and Newton points beyond s, or
-    /// the feature stopped approaching. False
-    /// (and that sub-step taken whole, without the features) if they do not in fact close
-    /// within it: the midpoint's straight-line estimate overshoots a vertex that approaches
-    /// along an arc.
+    /// the feature stopped approaching. False (and that sub-step taken whole, without the
+    /// features) if they do not in fact close within it: the midpoint's straight-line
+    /// estimate overshoots a vertex that approaches along an arc.
     fn localize(&mut self, closing: Closing, s: f64) -> Result<bool, StepError> {
         let tol = self.model.stepping.gap_tolerance;
         self.excluding = true;

@@ -110,7 +110,6 @@ pub(crate) fn solve(
             break;
         }
         // KKT check; every violation also corrects the guess for the next attempt.
-        let mut ok = true;
         let mut turned_only = true;
         refusal = None;
         for (i, c) in contacts.iter().enumerate() {
@@ -123,59 +122,42 @@ pub(crate) fn solve(
                 w
             };
             let ln = lambda[row];
-            match scratch.guess[i] {
-                Guess::Open => {
-                    if w(row) < -v_tol {
-                        ok = false;
-                        refusal.get_or_insert(Refusal::OpenCloses);
-                        turned_only = false;
-                        scratch.guess[i] = Guess::Stick;
-                    }
+            let correction = match scratch.guess[i] {
+                Guess::Open => (w(row) < -v_tol).then_some((Refusal::OpenCloses, Guess::Stick)),
+                Guess::Stick if ln <= 0.0 => Some((Refusal::StickPulls, Guess::Open)),
+                Guess::Stick if c.friction > 0.0 => {
+                    let (t1, t2) = (lambda[row + 1], lambda[row + 2]);
+                    let lt = (t1 * t1 + t2 * t2).sqrt();
+                    (lt >= c.friction * ln * (1.0 - 1e-12))
+                        .then(|| (Refusal::StickSlides, Guess::Slide([t1 / lt, t2 / lt])))
                 }
-                Guess::Stick => {
-                    if ln <= 0.0 {
-                        ok = false;
-                        refusal.get_or_insert(Refusal::StickPulls);
-                        turned_only = false;
-                        scratch.guess[i] = Guess::Open;
-                    } else if c.friction > 0.0 {
-                        let (t1, t2) = (lambda[row + 1], lambda[row + 2]);
-                        let lt = (t1 * t1 + t2 * t2).sqrt();
-                        if lt >= c.friction * ln * (1.0 - 1e-12) {
-                            ok = false;
-                            refusal.get_or_insert(Refusal::StickSlides);
-                            turned_only = false;
-                            scratch.guess[i] = Guess::Slide([t1 / lt, t2 / lt]);
-                        }
-                    }
-                }
+                Guess::Stick => None,
+                Guess::Slide(_) if ln <= 0.0 => Some((Refusal::SlidePulls, Guess::Open)),
                 Guess::Slide(d) => {
-                    if ln <= 0.0 {
-                        ok = false;
-                        refusal.get_or_insert(Refusal::SlidePulls);
-                        turned_only = false;
-                        scratch.guess[i] = Guess::Open;
-                        continue;
-                    }
                     let (w1, w2) = (w(row + 1), w(row + 2));
                     let along = w1 * d[0] + w2 * d[1];
                     let (p1, p2) = (w1 - along * d[0], w2 - along * d[1]);
                     let speed = (w1 * w1 + w2 * w2).sqrt();
                     if speed <= slip_tol {
                         // Impending slip: at rest, friction on the cone's edge.
+                        None
                     } else if along >= -v_tol {
-                        ok = false;
-                        refusal.get_or_insert(Refusal::SlideSticks);
-                        turned_only = false;
-                        scratch.guess[i] = Guess::Stick;
+                        Some((Refusal::SlideSticks, Guess::Stick))
                     } else if (p1 * p1 + p2 * p2).sqrt() > DIRECTION_TOLERANCE * speed {
-                        ok = false;
-                        refusal.get_or_insert(Refusal::SlideTurned);
-                        scratch.guess[i] = Guess::Slide([-w1 / speed, -w2 / speed]);
+                        let turned = Guess::Slide([-w1 / speed, -w2 / speed]);
+                        Some((Refusal::SlideTurned, turned))
+                    } else {
+                        None
                     }
                 }
+            };
+            if let Some((why, next)) = correction {
+                refusal.get_or_insert(why);
+                turned_only &= why == Refusal::SlideTurned;
+                scratch.guess[i] = next;
             }
         }
+        let ok = refusal.is_none();
         if ok {
             return FastPathResult {
                 accepted: true,
