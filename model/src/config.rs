@@ -282,9 +282,18 @@ pub struct DriveConfig {
     /// frame's own axes, default) or "face" (the frame's axes turned face by face so that the
     /// drive keeps its orientation to the face the frame rests on: a controller with a face
     /// sensor, as the report's Future Work proposes) or "heading" (upright, turned toward the
-    /// bottom face's edge most nearly along +x: a face sensor and a compass).
+    /// bottom face's edge most nearly along +x: a face sensor and a compass) or "sequence"
+    /// (open loop, no sensor: the frame's axes turned cycle by cycle through the faces an ideal
+    /// roll visits, one face every `cycles_per_face` cycles; see `face_sequence`).
     #[serde(default = "default_reference")]
     pub reference: String,
+    /// For `reference = "sequence"`: the phase sigma within the cycle at which the drive turns to
+    /// the next face, in rad, [0, 2 pi]; default 0 (at the start of each cycle).
+    #[serde(default)]
+    pub switch_phase: f64,
+    /// For `reference = "sequence"`: drive cycles per face m, 1..=8; default 1.
+    #[serde(default = "default_cycles_per_face")]
+    pub cycles_per_face: u32,
     /// Starting angle theta0 around the ellipse, in rad; default 3 pi / 2 (the C++ listing).
     #[serde(default = "default_theta0")]
     pub theta0: f64,
@@ -300,6 +309,9 @@ pub struct DriveConfig {
 
 fn default_reference() -> String {
     "frame".into()
+}
+fn default_cycles_per_face() -> u32 {
+    1
 }
 fn default_theta0() -> f64 {
     1.5 * std::f64::consts::PI
@@ -606,12 +618,29 @@ impl Config {
             check_range("drive.theta0", d.theta0, -tau, tau, "rad")?;
             check_range("drive.heading", d.heading, -tau, tau, "rad")?;
             check_range("drive.start_time", d.start_time, 0.0, 1e4, "s")?;
-            if !["frame", "face", "heading"].contains(&d.reference.as_str()) {
+            if !["frame", "face", "heading", "sequence"].contains(&d.reference.as_str()) {
                 return Err(ModelError::range(
                     "drive.reference",
                     &d.reference,
-                    "\"frame\" | \"face\" | \"heading\"",
+                    "\"frame\" | \"face\" | \"heading\" | \"sequence\"",
                 ));
+            }
+            check_range("drive.switch_phase", d.switch_phase, 0.0, tau, "rad")?;
+            if !(1..=8).contains(&d.cycles_per_face) {
+                return Err(ModelError::range(
+                    "drive.cycles_per_face",
+                    d.cycles_per_face,
+                    "1..=8",
+                ));
+            }
+            // The two only time the open-loop sequence: set with another reference they would
+            // do nothing, silently.
+            if d.reference != "sequence" && (d.switch_phase != 0.0 || d.cycles_per_face != 1) {
+                return Err(ModelError::Config(format!(
+                    "drive.switch_phase = {} and drive.cycles_per_face = {} time the open-loop \
+                     face sequence: they need drive.reference = \"sequence\" (it is {:?})",
+                    d.switch_phase, d.cycles_per_face, d.reference
+                )));
             }
             if !["absolute", "relative", "report_cpp"].contains(&d.encoding.as_str()) {
                 return Err(ModelError::range(

@@ -23,6 +23,7 @@ pub mod analytic;
 pub mod config;
 pub mod drive;
 pub mod error;
+pub mod face_sequence;
 pub mod frame;
 pub mod metrics;
 pub mod presets;

@@ -4,6 +4,7 @@
 use crate::config::{Config, DriveConfig, InertiaValue, MassValue};
 use crate::drive::Ellipse;
 use crate::error::ModelError;
+use crate::face_sequence::FaceSequence;
 use crate::frame::{FrameGeometry, FrameInertia, FrameShape, report_frame_mass};
 use crate::suspension::{Drive, FaceReference, Suspension};
 use glam::{DQuat, DVec3};
@@ -244,21 +245,36 @@ impl Robot {
                     }
                 }
             };
-            let face_reference = (d.reference != "frame").then(|| {
-                let poly = geometry.polyhedron();
-                let loops = poly
-                    .faces()
-                    .iter()
-                    .map(|fc| fc.vertices.iter().map(|&i| poly.vertices()[i]).collect())
-                    .collect();
-                FaceReference::new(
-                    geometry.face_normals().collect(),
-                    loops,
-                    geometry.bottom_face(),
-                    ground_normal,
-                    d.reference == "heading",
-                )
-            });
+            let face_reference = match d.reference.as_str() {
+                "frame" => None,
+                reference => {
+                    let poly = geometry.polyhedron();
+                    let loops = poly
+                        .faces()
+                        .iter()
+                        .map(|fc| fc.vertices.iter().map(|&i| poly.vertices()[i]).collect())
+                        .collect();
+                    let mut r = FaceReference::new(
+                        geometry.face_normals().collect(),
+                        loops,
+                        geometry.bottom_face(),
+                        ground_normal,
+                        reference == "heading",
+                    );
+                    if reference == "sequence" {
+                        r.sequence = Some(FaceSequence::new(
+                            poly,
+                            geometry.bottom_face(),
+                            geometry.front_face(),
+                            ellipse.omega,
+                            ellipse.start_time,
+                            d.switch_phase,
+                            d.cycles_per_face,
+                        )?);
+                    }
+                    Some(r)
+                }
+            };
             let dr = Drive {
                 suspension,
                 centre,

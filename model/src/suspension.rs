@@ -17,6 +17,7 @@
 //!   drive-derived L_i(t) above is used, bit for bit as before.
 
 use crate::drive::Ellipse;
+use crate::face_sequence::FaceSequence;
 use glam::{DQuat, DVec3};
 use polyroll_engine::{State, Wrench};
 use std::sync::Arc;
@@ -141,6 +142,8 @@ pub struct FaceReference {
     pub loops: Vec<Vec<DVec3>>,
     /// Heading reference instead of face reference.
     pub heading: bool,
+    /// The open-loop face sequence instead of a sensed face (`drive.reference = "sequence"`).
+    pub sequence: Option<FaceSequence>,
 }
 
 impl FaceReference {
@@ -164,6 +167,7 @@ impl FaceReference {
             ground_normal,
             loops,
             heading,
+            sequence: None,
         }
     }
 }
@@ -198,7 +202,7 @@ impl Drive {
                 rotates_with_frame,
                 arm_includes_ellipse,
             } => {
-                let (o, turns_with_frame) = self.drive_orientation(f, *rotates_with_frame);
+                let (o, turns_with_frame) = self.drive_orientation(t, f, *rotates_with_frame);
                 let local = self.centre + q;
                 let rest = f.position + o * local;
                 let arm_rest = o * local;
@@ -283,7 +287,7 @@ impl Drive {
         let (c, dc) = if self.face_reference.is_none() {
             (self.centre + q, dq)
         } else {
-            let (o, turns) = self.drive_orientation(f, true);
+            let (o, turns) = self.drive_orientation(t, f, true);
             let to_frame = f.orientation.conjugate() * o;
             let c = to_frame * (self.centre + q);
             let dc = if turns {
@@ -364,16 +368,20 @@ impl Drive {
         }
     }
 
-    /// World orientation of the drive's coordinates for a frame in state `f`, and whether they
-    /// turn with the frame (so that the rest point moves with its angular velocity):
+    /// World orientation of the drive's coordinates at time `t` (s) for a frame in state `f`,
+    /// and whether they turn with the frame (so that the rest point moves with its angular
+    /// velocity):
     /// - world-fixed (`rotates` false): identity;
     /// - frame or face reference: R_frame Q_k;
+    /// - sequence reference: R_frame Q_j(t), the face j that the open loop assumes at t
+    ///   ([`FaceSequence`]);
     /// - heading reference: a turn about the ground normal that points the drive's +x at the
     ///   bottom face's edge most nearly along +x (downhill), favouring the side that brings
     ///   the centroid back toward y = 0: an icosahedron then rolls edge by edge in zig-zag along
     ///   its heading, as a controller with a face sensor and a compass would drive it.
     pub fn drive_orientation(
         &self,
+        t: f64,
         f: &polyroll_engine::BodyState,
         rotates: bool,
     ) -> (DQuat, bool) {
@@ -381,6 +389,10 @@ impl Drive {
             return (DQuat::IDENTITY, false);
         }
         match &self.face_reference {
+            Some(FaceReference {
+                sequence: Some(sequence),
+                ..
+            }) => (f.orientation * sequence.turn(t), true),
             Some(r) if r.heading => {
                 let n = r.ground_normal;
                 let k = self.bottom_face(f.orientation);
@@ -449,7 +461,7 @@ impl Drive {
             } => *rotates_with_frame,
             Suspension::Strings { .. } => true,
         };
-        let (o, _) = self.drive_orientation(f, rotates);
+        let (o, _) = self.drive_orientation(t, f, rotates);
         // (x_f + O p0) + O q(t): with O the identity, exactly x_f + p0 + q(t) as summed before.
         (f.position + o * self.centre) + o * self.ellipse.offset(t)
     }

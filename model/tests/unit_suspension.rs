@@ -620,7 +620,7 @@ fn strings_damping_acts_on_the_stretch_rate() {
 #[test]
 fn strings_follow_the_drive_reference() {
     let mut moved = 0;
-    for reference in ["frame", "face", "heading"] {
+    for reference in ["frame", "face", "heading", "sequence"] {
         let c = preset(
             "prototype-icosahedron",
             &[

@@ -183,6 +183,8 @@ pub fn with_mass(
 pub fn sweep_drive(centre: [f64; 2], half_range: f64, omega: f64) -> DriveConfig {
     DriveConfig {
         reference: "frame".into(),
+        switch_phase: 0.0,
+        cycles_per_face: 1,
         omega,
         r1: half_range,
         r2: 0.0,
@@ -207,6 +209,8 @@ pub const STEP_DRIVE_OMEGA: f64 = 1e-6;
 pub fn step_drive(from: [f64; 2], dx: f64, at: f64) -> DriveConfig {
     DriveConfig {
         reference: "frame".into(),
+        switch_phase: 0.0,
+        cycles_per_face: 1,
         omega: STEP_DRIVE_OMEGA,
         r1: dx,
         r2: 0.0,
