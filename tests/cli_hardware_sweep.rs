@@ -95,7 +95,7 @@ fn a_sensor_turned_strings_drive_has_no_schedule() {
         assert_eq!(code, 2, "{err}");
         assert!(
             err.contains(&format!("drive.reference = \"{reference}\""))
-                && err.contains("allowed \"frame\""),
+                && err.contains("allowed \"frame\" or the open-loop \"sequence\""),
             "{err}"
         );
         assert_eq!(err.trim().lines().count(), 1, "{err}");

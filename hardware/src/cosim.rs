@@ -71,6 +71,9 @@ struct HornLengths {
     playback: ServoPlayback,
     /// Model string lengths L_i (m), held over the current step.
     current: Mutex<Vec<f64>>,
+    /// Their reeling rates dL_i/dt (m/s) over the last step, -(m/tick) (p_new - p_old) / h:
+    /// what the strings' damper sees the horns reel, held with the lengths.
+    rates: Mutex<Vec<f64>>,
 }
 
 impl StringLengths for HornLengths {
@@ -83,6 +86,18 @@ impl StringLengths for HornLengths {
                 .lock()
                 .unwrap_or_else(|poisoned| poisoned.into_inner());
             out.copy_from_slice(&current);
+        }
+    }
+
+    fn rates(&self, t: f64, out: &mut [f64]) {
+        if self.playback.before_first_command(t) {
+            self.playback.rates(t, out);
+        } else {
+            let rates = self
+                .rates
+                .lock()
+                .unwrap_or_else(|poisoned| poisoned.into_inner());
+            out.copy_from_slice(&rates);
         }
     }
 }
@@ -119,6 +134,7 @@ pub fn co_simulate(
     let shared = Arc::new(HornLengths {
         playback,
         current: Mutex::new(lengths.clone()),
+        rates: Mutex::new(vec![0.0; n]),
     });
     let driven = robot_with_string_lengths(robot, shared.clone())?;
     let drive = driven
@@ -135,6 +151,7 @@ pub fn co_simulate(
     let radius = tick_map.mapping().metres_per_tick() * f64::from(TICKS_MAX) / POSITION_RANGE_RAD;
 
     let dt = driven.config.sim.dt;
+    let per_tick = tick_map.mapping().metres_per_tick();
     let steps = (driven.config.sim.duration / dt).round() as u64;
     let (step_s, k) = (schedule.step_s(), schedule.steps().len());
     let mut world = World::new(driven.model.clone(), driven.state.clone())
@@ -188,8 +205,16 @@ pub fn co_simulate(
             }
             t = next;
         }
-        for (h, servo) in horns.iter_mut().zip(&servos) {
-            *h = servo.position_ticks();
+        {
+            let mut rates = shared
+                .rates
+                .lock()
+                .unwrap_or_else(|poisoned| poisoned.into_inner());
+            for ((h, servo), r) in horns.iter_mut().zip(&servos).zip(rates.iter_mut()) {
+                let p = servo.position_ticks();
+                *r = -(p - *h) / dt * per_tick;
+                *h = p;
+            }
         }
         model_lengths(&horns, &mut lengths);
         shared

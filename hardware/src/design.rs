@@ -19,15 +19,18 @@ use crate::{DrivePath, ServoId};
 pub struct ScheduleRequest {
     /// Servo IDs in string order (default 1..=n).
     pub ids: Option<Vec<ServoId>>,
-    /// Pulley radius at the string, m (default: the report's Eq. 13, 0.09 m per 1023 ticks).
+    /// The servo, a [`ServoSpec::named`] name (default: the design's `[servos]`, else "ax12").
+    pub servo: Option<String>,
+    /// Pulley radius at the string, m (default: the design's `[servos]`, else the report's
+    /// Eq. 13, 0.09 m per 1023 ticks).
     pub pulley_radius_m: Option<f64>,
-    /// Supply voltage, V (9-12).
-    pub voltage_v: f64,
+    /// Supply voltage, V (default: the design's `[servos]`, else 11.1).
+    pub voltage_v: Option<f64>,
     /// Fraction of the no-load speed reachable under load, in (0, 1].
     pub load_derating: f64,
-    /// K, steps per drive cycle (the report used 2).
-    pub steps_per_cycle: usize,
-    /// C, drive cycles in the export.
+    /// K, steps per drive cycle (default: the design's `[servos]`, else the report's 2).
+    pub steps_per_cycle: Option<usize>,
+    /// C, drive cycles in the export (loops of a face sequence).
     pub cycles: usize,
     /// Exit radius of the strings on the moving mass, m (default: mass.strings.exit_radius, or
     /// the mass radius for a design without strings).
@@ -39,14 +42,16 @@ pub struct ScheduleRequest {
 }
 
 impl Default for ScheduleRequest {
-    /// The report's two poses a cycle, one cycle, Eq. 13, an AX-12+ at 11.1 V, the closed loop.
+    /// The design's `[servos]`, else the report's two poses a cycle, Eq. 13 and an AX-12+ at
+    /// 11.1 V; one cycle, the closed loop.
     fn default() -> Self {
         Self {
             ids: None,
+            servo: None,
             pulley_radius_m: None,
-            voltage_v: ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V,
+            voltage_v: None,
             load_derating: 1.0,
-            steps_per_cycle: 2,
+            steps_per_cycle: None,
             cycles: 1,
             exit_radius_m: None,
             no_speed_control: false,
@@ -93,13 +98,30 @@ pub fn schedule_design(
     if let Some(ids) = &request.ids {
         options.servo_ids = ids.clone();
     }
-    if let Some(radius) = request.pulley_radius_m {
+    // Each setting: the request's, else the design's [servos], else the report's.
+    let hw = config.servos.as_ref();
+    if let Some(radius) = request
+        .pulley_radius_m
+        .or_else(|| hw.and_then(|h| h.pulley_radius))
+    {
         options.mapping = StringMapping::pulley(radius)?;
     }
-    options.servo = ServoSpec::ax12()
-        .with_supply_voltage(request.voltage_v)?
+    let servo = request
+        .servo
+        .as_deref()
+        .or_else(|| hw.map(|h| h.model.as_str()))
+        .unwrap_or("ax12");
+    let voltage = request
+        .voltage_v
+        .or_else(|| hw.map(|h| h.voltage))
+        .unwrap_or(ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V);
+    options.servo = ServoSpec::named(servo)?
+        .with_supply_voltage(voltage)?
         .with_load_derating(request.load_derating)?;
-    options.steps_per_cycle = request.steps_per_cycle;
+    options.steps_per_cycle = request
+        .steps_per_cycle
+        .or_else(|| hw.map(|h| h.steps_per_cycle))
+        .unwrap_or(2);
     options.cycles = request.cycles;
     if request.no_speed_control {
         options.speed_command = SpeedCommand::NoSpeedControl;
@@ -131,11 +153,11 @@ pub fn schedule_design(
 /// not be the design's.
 pub fn fixed_loop_reference(config: &Config) -> Result<(), HardwareError> {
     match config.drive.as_ref().map(|d| d.reference.as_str()) {
-        Some(r) if r != "frame" => Err(HardwareError::InvalidSchedule {
+        Some(r) if r != "frame" && r != "sequence" => Err(HardwareError::InvalidSchedule {
             reason: format!(
                 "drive.reference = {r:?}: a servo schedule is one fixed loop in the frame's \
-                 axes (allowed \"frame\"); a face or heading reference needs a sensor and a \
-                 controller that picks the poses by face"
+                 axes (allowed \"frame\" or the open-loop \"sequence\"); a face or heading \
+                 reference needs a sensor and a controller that picks the poses by face"
             ),
         }),
         _ => Ok(()),

@@ -5,6 +5,10 @@
 //! suspension uses it to set its string lengths. The schedule samples this path; the amplitude
 //! search scales its radii.
 //!
+//! With the open-loop face sequence (`drive.reference = "sequence"`,
+//! [`polyroll_model::face_sequence`]) the path is turned cycle by cycle through the faces the
+//! loop assumes, `c(t) = Q_j(t) (p0 + q(t))`, and repeats after its N m drive cycles: the loop.
+//!
 //! Phase: `alpha(t) = w t + theta0`. Schedules start at a time where `alpha = 0 (mod 2 pi)`,
 //! the end of the ellipse's first radius `r1`, so that two steps per cycle on a straight-line
 //! ellipse (`r2 = 0`) are its two extremes, as in the report's prototype ("Two timesteps were
@@ -15,14 +19,17 @@ use std::f64::consts::TAU;
 use glam::DVec3;
 use polyroll_model::Robot;
 use polyroll_model::drive::Ellipse;
+use polyroll_model::face_sequence::FaceSequence;
 
 use crate::error::{HardwareError, check_finite, check_non_negative, check_positive};
 
 /// The intended path of the moving mass's centre, body frame of the frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct DrivePath {
     centre_m: DVec3,
     ellipse: Ellipse,
+    /// The open-loop face sequence, if the drive turns through one.
+    sequence: Option<FaceSequence>,
 }
 
 impl DrivePath {
@@ -42,10 +49,24 @@ impl DrivePath {
         ] {
             check_finite(name, value, "")?;
         }
-        Ok(Self { centre_m, ellipse })
+        Ok(Self {
+            centre_m,
+            ellipse,
+            sequence: None,
+        })
     }
 
-    /// The drive of a robot with a moving mass.
+    /// The same path turned through the open-loop face `sequence`.
+    pub fn with_sequence(self, sequence: FaceSequence) -> Self {
+        Self {
+            sequence: Some(sequence),
+            ..self
+        }
+    }
+
+    /// The drive of a robot with a moving mass: its ellipse, and its face sequence if
+    /// `drive.reference = "sequence"`. A face or heading reference (a sensor picking the poses)
+    /// is no fixed path: an error.
     pub fn from_robot(robot: &Robot) -> Result<Self, HardwareError> {
         let drive = robot
             .drive
@@ -53,7 +74,33 @@ impl DrivePath {
             .ok_or_else(|| HardwareError::InvalidSchedule {
                 reason: "the configuration has no [mass] and [drive]: nothing to schedule".into(),
             })?;
-        Self::new(drive.centre, drive.ellipse)
+        crate::design::fixed_loop_reference(&robot.config)?;
+        let path = Self::new(drive.centre, drive.ellipse)?;
+        Ok(
+            match drive
+                .face_reference
+                .as_ref()
+                .and_then(|r| r.sequence.clone())
+            {
+                Some(sequence) => path.with_sequence(sequence),
+                None => path,
+            },
+        )
+    }
+
+    /// The face sequence the path turns through, if any.
+    pub fn sequence(&self) -> Option<&FaceSequence> {
+        self.sequence.as_ref()
+    }
+
+    /// Drive cycles before the path repeats: 1, or N m for a face sequence.
+    pub fn loop_cycles(&self) -> usize {
+        self.sequence.as_ref().map_or(1, FaceSequence::loop_cycles)
+    }
+
+    /// The period the path repeats with, in s: T, or N m T for a face sequence.
+    pub fn loop_period_s(&self) -> f64 {
+        self.period_s() * self.loop_cycles() as f64
     }
 
     /// Ellipse centre p0, body frame, in m.
@@ -91,9 +138,14 @@ impl DrivePath {
         self.ellipse.start_time
     }
 
-    /// The mass centre's target c(t) = p0 + q(t), body frame, in m (p0 before the start time).
+    /// The mass centre's target c(t) = p0 + q(t), body frame, in m (p0 before the start time),
+    /// turned by Q_j(t) for a face sequence.
     pub fn mass_centre_m(&self, t: f64) -> DVec3 {
-        self.centre_m + self.ellipse.offset(t)
+        let c = self.centre_m + self.ellipse.offset(t);
+        match &self.sequence {
+            Some(s) => s.turn(t) * c,
+            None => c,
+        }
     }
 
     /// The first time at or after `after_s` (s) where the phase `w t + theta0` is a multiple of
@@ -114,8 +166,8 @@ impl DrivePath {
         ellipse.r1 *= factor;
         ellipse.r2 *= factor;
         Ok(Self {
-            centre_m: self.centre_m,
             ellipse,
+            ..self.clone()
         })
     }
 }

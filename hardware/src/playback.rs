@@ -107,7 +107,7 @@ impl ServoPlayback {
             step_s: schedule.step_s(),
             first_command_s,
             geometry: geometry.clone(),
-            path: *schedule.path(),
+            path: schedule.path().clone(),
             tick_map: *schedule.tick_map(),
             string_offset_m,
             goals,
@@ -117,7 +117,8 @@ impl ServoPlayback {
         // Integrate the commands to the horizon: command m starts where m - 1 left off.
         let commands = ((horizon_s - first_command_s) / playback.step_s).ceil() as usize + 1;
         // Command 0 finds the strings at step K - 1's exact (unquantised) pose.
-        let k = schedule.steps_per_cycle();
+        // (The last step of the loop: K - 1, or K N m - 1 for a face sequence.)
+        let k = schedule.steps_per_loop();
         let mut position: Vec<f64> = steps[k - 1]
             .lengths_m
             .iter()
@@ -225,6 +226,45 @@ impl StringLengths for ServoPlayback {
         self.distances_m(t, out);
         for length in out.iter_mut() {
             *length -= self.string_offset_m;
+        }
+    }
+
+    /// The horns' reeling rates dL_i/dt = -(m/tick) dp_i/dt, from the unquantised horn motion
+    /// (piecewise linear: a central difference of it is the horn's speed, or the mean of two
+    /// across a command's end). The quantised lengths step by a tick at a time; their difference
+    /// would be a spike of one tick over 2 us, which the strings' damper would turn into a
+    /// tension spike no horn makes. Before the first command, the exact path's rates.
+    fn rates(&self, t: f64, out: &mut [f64]) {
+        let h = polyroll_model::suspension::RATE_STEP_S;
+        // Scratch on the stack for up to 32 servos (no allocation in a model step).
+        let (mut stack, mut heap) = ([0.0f64; 32], Vec::new());
+        let before: &mut [f64] = if out.len() <= stack.len() {
+            &mut stack[..out.len()]
+        } else {
+            heap.resize(out.len(), 0.0);
+            &mut heap
+        };
+        if self.before_first_command(t - h) {
+            // One-sided at the drive's start, where the path steps from p0 onto the ellipse (a
+            // difference across it would be a rate of the step over 2 us).
+            let start = self.path.start_time_s();
+            let (a, b) = if t - h < start && start <= t + h {
+                (start, t + h)
+            } else {
+                (t - h, t + h)
+            };
+            self.geometry.lengths_m(self.path.mass_centre_m(a), before);
+            self.geometry.lengths_m(self.path.mass_centre_m(b), out);
+            for (r, l) in out.iter_mut().zip(before.iter()) {
+                *r = (*r - l) / (b - a);
+            }
+            return;
+        }
+        self.positions_ticks(t - h, before);
+        self.positions_ticks(t + h, out);
+        let per_tick = self.tick_map.mapping().metres_per_tick();
+        for (r, b) in out.iter_mut().zip(before.iter()) {
+            *r = -(*r - b) / (2.0 * h) * per_tick;
         }
     }
 }

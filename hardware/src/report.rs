@@ -61,6 +61,12 @@ pub struct ScheduleReport {
     pub speed_ceiling_units: f64,
     /// The ceiling in rpm.
     pub speed_ceiling_rpm: f64,
+    /// Speed margin 1 - need / ceiling (0.1: 10 % of the ceiling to spare; < 0: too slow).
+    pub speed_margin: f64,
+    /// Torque margin 1 - torque needed / stall torque; None without the closed-loop run.
+    pub torque_margin: Option<f64>,
+    /// Drive cycles in one loop of the schedule: 1, or the face sequence's N m.
+    pub loop_cycles: usize,
     /// Supply voltage, in V.
     pub supply_voltage_v: f64,
     /// Load derating, dimensionless.
@@ -147,6 +153,10 @@ impl ScheduleReport {
             max_speed_units_needed: feasibility.max_speed_units_needed,
             speed_ceiling_units: feasibility.speed_ceiling_units,
             speed_ceiling_rpm: feasibility.speed_ceiling_rpm,
+            speed_margin: 1.0
+                - feasibility.max_speed_units_needed / feasibility.speed_ceiling_units,
+            torque_margin: torque_needed.map(|t| 1.0 - t / torque_ceiling),
+            loop_cycles: path.loop_cycles(),
             supply_voltage_v: feasibility.supply_voltage_v,
             load_derating: feasibility.load_derating,
             infeasible_steps: feasibility.infeasible_steps,
@@ -227,8 +237,14 @@ impl ScheduleReport {
         let speed_ok = self.max_speed_units_needed <= self.speed_ceiling_units;
         if self.feasible {
             out.push(format!(
-                "FEASIBLE: peak need {:.1} of {:.1} units",
-                self.max_speed_units_needed, self.speed_ceiling_units
+                "FEASIBLE: peak need {:.1} of {:.1} units ({:.1} % speed margin{})",
+                self.max_speed_units_needed,
+                self.speed_ceiling_units,
+                100.0 * self.speed_margin,
+                self.torque_margin.map_or(String::new(), |m| format!(
+                    ", {:.1} % torque margin",
+                    100.0 * m
+                ))
             ));
         } else if speed_ok {
             out.push(format!(

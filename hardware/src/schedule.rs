@@ -127,7 +127,8 @@ pub struct Schedule {
     steps: Vec<ScheduleStep>,
 }
 
-/// Samples one cycle: `(t0, dt, D[j][i])` for j in 0..K.
+/// Samples one loop of the path (one drive cycle, or the N m cycles of a face sequence):
+/// `(t0, dt, D[j][i])` for j in 0..K x loop cycles, dt = T / K.
 pub(crate) fn sample_cycle(
     geometry: &StringGeometry,
     path: &DrivePath,
@@ -136,7 +137,7 @@ pub(crate) fn sample_cycle(
     let step_s = path.period_s() / steps_per_cycle as f64;
     // The first command goes out one step before step 0, after the drive has started.
     let start = path.phase_zero_time_s(path.start_time_s() + step_s);
-    let lengths = (0..steps_per_cycle)
+    let lengths = (0..steps_per_cycle * path.loop_cycles())
         .map(|j| {
             let centre = path.mass_centre_m(start + j as f64 * step_s);
             let mut row = vec![0.0; geometry.string_count()];
@@ -167,9 +168,11 @@ impl Schedule {
         path: &DrivePath,
         options: &ScheduleOptions,
     ) -> Result<Self, HardwareError> {
-        validate_options(geometry, options)?;
-        let k = options.steps_per_cycle;
-        let (start_drive_time_s, step_s, cycle_lengths) = sample_cycle(geometry, path, k);
+        validate_options(geometry, path, options)?;
+        // k steps repeat: one drive cycle's, or a face sequence's whole loop.
+        let (start_drive_time_s, step_s, cycle_lengths) =
+            sample_cycle(geometry, path, options.steps_per_cycle);
+        let k = cycle_lengths.len();
         let (min_length_m, _) = length_bounds(&cycle_lengths);
         let tick_map = TickMap::new(options.mapping, min_length_m)?;
 
@@ -221,7 +224,7 @@ impl Schedule {
             .collect();
         Ok(Self {
             options: options.clone(),
-            path: *path,
+            path: path.clone(),
             tick_map,
             start_drive_time_s,
             step_s,
@@ -259,9 +262,15 @@ impl Schedule {
         self.step_s
     }
 
-    /// Drive period T, in s.
+    /// The period the steps repeat with, in s: the drive period T, or a face sequence's loop of
+    /// N m drive periods.
     pub fn period_s(&self) -> f64 {
-        self.path.period_s()
+        self.path.loop_period_s()
+    }
+
+    /// Steps in one repeat of the schedule: K, or K N m for a face sequence.
+    pub fn steps_per_loop(&self) -> usize {
+        self.options.steps_per_cycle * self.path.loop_cycles()
     }
 
     /// Steps per cycle K.
@@ -269,7 +278,7 @@ impl Schedule {
         self.options.steps_per_cycle
     }
 
-    /// The steps, K C of them.
+    /// The steps, K C of them (K N m C for a face sequence).
     pub fn steps(&self) -> &[ScheduleStep] {
         &self.steps
     }
@@ -293,6 +302,7 @@ impl Schedule {
 
 fn validate_options(
     geometry: &StringGeometry,
+    path: &DrivePath,
     options: &ScheduleOptions,
 ) -> Result<(), HardwareError> {
     // Real upper bounds, checked before anything is allocated: a schedule of MAX_TOTAL_STEPS
@@ -315,10 +325,14 @@ fn validate_options(
             "cycles",
         ));
     }
-    let total = options.steps_per_cycle * options.cycles;
+    let total = options.steps_per_cycle * path.loop_cycles() * options.cycles;
     if total > MAX_TOTAL_STEPS {
         return Err(HardwareError::out_of_range(
-            "steps_per_cycle x cycles",
+            if path.loop_cycles() > 1 {
+                "steps_per_cycle x loop cycles x cycles"
+            } else {
+                "steps_per_cycle x cycles"
+            },
             total as f64,
             2.0,
             MAX_TOTAL_STEPS as f64,

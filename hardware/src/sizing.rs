@@ -200,7 +200,11 @@ pub fn room_scale(path: &DrivePath, room_m: f64) -> Result<f64, HardwareError> {
     }
     let start = path.start_time_s();
     let offsets: Vec<_> = (0..720)
-        .map(|i| path.mass_centre_m(start + i as f64 / 720.0 * path.period_s()) - centre)
+        // (The ellipse unturned: a face sequence only rotates p0 + s q, which keeps its length.)
+        .map(|i| {
+            path.ellipse()
+                .offset(start + i as f64 / 720.0 * path.period_s())
+        })
         .collect();
     let reach = |scale: f64| {
         offsets

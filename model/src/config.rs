@@ -27,6 +27,39 @@ pub struct Config {
     /// The scenarios of the optimizer's `robust` objective (worst case over all of them).
     #[serde(default)]
     pub robust: Option<RobustConfig>,
+    /// The servos that drive the strings, for `schedule` and `play` (their flags override it).
+    #[serde(default)]
+    pub servos: Option<ServosConfig>,
+}
+
+/// `[servos]`: the hardware a strings design is built with, so that a preset carries it (the
+/// servo, its supply, the pulley and the poses per cycle); `schedule`'s flags override each.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServosConfig {
+    /// The servo: "ax12" (the prototype's AX-12+), "ax18a" or "mx28"; default "ax12".
+    #[serde(default = "default_servo_model")]
+    pub model: String,
+    /// Supply voltage, in V, within the servo's range (9-12 for the AX servos); default 11.1.
+    #[serde(default = "default_servo_voltage")]
+    pub voltage: f64,
+    /// Pulley radius at the string, in m, (0, 0.5]; absent: the report's Eq. 13 (0.09 m of
+    /// string over the horn's 300 deg, 17.2 mm).
+    #[serde(default)]
+    pub pulley_radius: Option<f64>,
+    /// Schedule steps (poses) per drive cycle, 2..=64; default 2 (the report's).
+    #[serde(default = "default_servo_steps")]
+    pub steps_per_cycle: usize,
+}
+
+fn default_servo_model() -> String {
+    "ax12".into()
+}
+fn default_servo_voltage() -> f64 {
+    11.1
+}
+fn default_servo_steps() -> usize {
+    2
 }
 
 /// `[robust]`: the worst case of the rolling fitness is taken over every combination.
@@ -647,6 +680,29 @@ impl Config {
                     "drive.encoding",
                     &d.encoding,
                     "\"absolute\" | \"relative\" | \"report_cpp\"",
+                ));
+            }
+        }
+        if let Some(sv) = &self.servos {
+            if !["ax12", "ax18a", "mx28"].contains(&sv.model.as_str()) {
+                return Err(ModelError::range(
+                    "servos.model",
+                    &sv.model,
+                    "\"ax12\" | \"ax18a\" | \"mx28\"",
+                ));
+            }
+            // (The voltage's range is the servo's: the hardware crate checks it.)
+            check_range("servos.voltage", sv.voltage, 0.0, 24.0, "V")?;
+            if let Some(r) = sv.pulley_radius {
+                if !(r > 0.0 && r <= 0.5) {
+                    return Err(ModelError::range("servos.pulley_radius", r, "(0, 0.5] m"));
+                }
+            }
+            if !(2..=64).contains(&sv.steps_per_cycle) {
+                return Err(ModelError::range(
+                    "servos.steps_per_cycle",
+                    sv.steps_per_cycle,
+                    "2..=64",
                 ));
             }
         }

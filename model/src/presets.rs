@@ -4,7 +4,7 @@ use crate::config::{Config, from_toml_str};
 use crate::error::ModelError;
 
 /// (name, one-line description, TOML text) of every preset.
-pub const PRESETS: [(&str, &str, &str); 6] = [
+pub const PRESETS: [(&str, &str, &str); 7] = [
     (
         "seed-octagon-table4",
         "the report's fittest octagon (Table 4) as its C++ listing decodes it",
@@ -34,6 +34,11 @@ pub const PRESETS: [(&str, &str, &str); 6] = [
         "icosahedron-rolling",
         "an icosahedron gait that rolls along +x (heading-referenced drive)",
         include_str!("../presets/icosahedron-rolling.toml"),
+    ),
+    (
+        "prototype-rolling",
+        "the prototype rolling open loop: AX-18A servos, 90 mm pulleys, damped strings",
+        include_str!("../presets/prototype-rolling.toml"),
     ),
 ];
 

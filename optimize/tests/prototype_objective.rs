@@ -73,8 +73,9 @@ fn a_drive_beyond_the_strings_travel_has_no_schedule() {
 }
 
 /// The prototype objective scores the servos' one fixed loop: a design whose drive turns with a
-/// sensor (face or heading reference) is refused with the field and the allowed value, not
-/// scored as if the loop could follow it; the strings suspension is required.
+/// sensor (face or heading reference) is refused with the field and the allowed values, not
+/// scored as if the loop could follow it (the open-loop face sequence is a fixed loop, taken);
+/// the strings suspension is required.
 #[test]
 fn the_prototype_objective_refuses_what_a_fixed_loop_cannot_play() {
     use polyroll_optimize::objectives::SimObjective;
@@ -83,12 +84,14 @@ fn the_prototype_objective_refuses_what_a_fixed_loop_cannot_play() {
         let e = SimObjective::for_kind(c, "prototype", None).unwrap_err();
         assert!(
             e.contains(&format!(
-                "drive.reference is \"{reference}\", it must be \"frame\""
+                "drive.reference is \"{reference}\", it must be \"frame\" or \"sequence\""
             )),
             "{e}"
         );
     }
     assert!(SimObjective::for_kind(prototype(&[]), "prototype", None).is_ok());
+    let sequence = prototype(&["drive.reference=\"sequence\""]);
+    assert!(SimObjective::for_kind(sequence, "prototype", None).is_ok());
     let body = preset("seed-matlab-single", &[]).unwrap();
     let e = SimObjective::for_kind(body, "prototype", None).unwrap_err();
     assert!(e.contains("mass.suspension is \"body\""), "{e}");

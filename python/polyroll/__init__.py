@@ -156,19 +156,22 @@ def validate(quick: bool = True, dt: Sequence[float] = (), cases: Sequence[str] 
 
 
 def schedule(config: Config, *, ids: Optional[Sequence[int]] = None,
-             pulley_radius_m: Optional[float] = None, voltage_v: float = 11.1,
-             load_derating: float = 1.0, steps_per_cycle: int = 2, cycles: int = 1,
+             servo: Optional[str] = None, pulley_radius_m: Optional[float] = None,
+             voltage_v: Optional[float] = None, load_derating: float = 1.0,
+             steps_per_cycle: Optional[int] = None, cycles: int = 1,
              exit_radius_m: Optional[float] = None, no_speed_control: bool = False,
              closed_loop: bool = True) -> Dict[str, Any]:
-    """The design's AX-12+ schedule report, as ``schedule --json`` prints it: feasibility on
+    """The design's servo schedule report, as ``schedule --json`` prints it: feasibility on
     speed and torque, sizing (largest feasible amplitude, pulley radius needed), the ``.mtn``
     timing, and for a strings design the closed loop (``closed_loop``: the playback and the
-    two-way co-simulation). The options are ``schedule``'s flags (pulley radius in m, supply
-    in V)."""
+    two-way co-simulation). The options are ``schedule``'s flags (servo ``ax12``, ``ax18a`` or
+    ``mx28``, pulley radius in m, supply in V); each left at None takes the design's
+    ``[servos]``, else the report's AX-12+ at 11.1 V, Eq. 13 and 2 steps a cycle."""
     return json.loads(_polyroll.schedule(
         *config._args(), None if ids is None else [int(i) for i in ids], pulley_radius_m,
-        float(voltage_v), float(load_derating), int(steps_per_cycle), int(cycles),
-        exit_radius_m, bool(no_speed_control), bool(closed_loop)))
+        None if voltage_v is None else float(voltage_v), float(load_derating),
+        None if steps_per_cycle is None else int(steps_per_cycle), int(cycles),
+        exit_radius_m, bool(no_speed_control), bool(closed_loop), servo))
 
 
 def objective_fitness(config: Config, genes: Sequence[float], seed: int = 0,

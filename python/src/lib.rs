@@ -90,8 +90,8 @@ fn validate_engine(
 /// prints it; the options are `schedule`'s flags.
 #[pyfunction]
 #[pyo3(signature = (preset=None, toml=None, overrides=Vec::new(), ids=None, pulley_radius_m=None,
-    voltage_v=ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V, load_derating=1.0, steps_per_cycle=2,
-    cycles=1, exit_radius_m=None, no_speed_control=false, closed_loop=true))]
+    voltage_v=None, load_derating=1.0, steps_per_cycle=None,
+    cycles=1, exit_radius_m=None, no_speed_control=false, closed_loop=true, servo=None))]
 #[allow(clippy::too_many_arguments)]
 fn schedule(
     py: Python<'_>,
@@ -100,13 +100,14 @@ fn schedule(
     overrides: Vec<String>,
     ids: Option<Vec<u8>>,
     pulley_radius_m: Option<f64>,
-    voltage_v: f64,
+    voltage_v: Option<f64>,
     load_derating: f64,
-    steps_per_cycle: usize,
+    steps_per_cycle: Option<usize>,
     cycles: usize,
     exit_radius_m: Option<f64>,
     no_speed_control: bool,
     closed_loop: bool,
+    servo: Option<String>,
 ) -> PyResult<String> {
     let config = load(preset, toml, &overrides)?;
     let ids = ids
@@ -119,6 +120,7 @@ fn schedule(
         .map_err(value_error)?;
     let request = ScheduleRequest {
         ids,
+        servo,
         pulley_radius_m,
         voltage_v,
         load_derating,

@@ -13,9 +13,8 @@ use super::source::ConfigSource;
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use polyroll_hardware::{
-    DesignSchedule, Schedule, ScheduleRequest, ServoId, ServoSpec, schedule_design,
-    schedule_to_csv, schedule_to_hex_dump, schedule_to_motion, schedule_to_syncwrite_bytes,
-    string_count,
+    DesignSchedule, Schedule, ScheduleRequest, ServoId, schedule_design, schedule_to_csv,
+    schedule_to_hex_dump, schedule_to_motion, schedule_to_syncwrite_bytes, string_count,
 };
 use std::process::ExitCode;
 
@@ -40,19 +39,26 @@ pub struct ScheduleShape {
     /// Servo IDs in string order: a range `1..12` (inclusive) or a list `1,2,3,4`.
     #[arg(long, value_name = "IDS")]
     pub ids: Option<String>,
-    /// Pulley radius at the string, in m (default: the report's Eq. 13, 0.09 m per 1023 ticks).
+    /// The servo: ax12 (the prototype's AX-12+), ax18a or mx28 (default: the design's
+    /// `[servos]`, else ax12).
+    #[arg(long, value_name = "NAME")]
+    pub servo: Option<String>,
+    /// Pulley radius at the string, in m (default: the design's `[servos]`, else the report's
+    /// Eq. 13, 0.09 m per 1023 ticks).
     #[arg(long, value_name = "M")]
     pub pulley_radius: Option<f64>,
-    /// Supply voltage, in V (9-12).
-    #[arg(long, value_name = "V", default_value_t = ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V)]
-    pub voltage: f64,
+    /// Supply voltage, in V, within the servo's range (default: the design's `[servos]`, else
+    /// 11.1; 9-12 for the AX servos).
+    #[arg(long, value_name = "V")]
+    pub voltage: Option<f64>,
     /// Load derating: fraction of the no-load speed reachable under load, in (0, 1].
     #[arg(long, value_name = "ETA", default_value_t = 1.0)]
     pub load_derating: f64,
-    /// Steps per drive cycle (the report used 2; .mtn needs a step time >= 0.072 s).
-    #[arg(long, value_name = "K", default_value_t = 2)]
-    pub steps_per_cycle: usize,
-    /// Drive cycles in the export (players loop it).
+    /// Steps per drive cycle (default: the design's `[servos]`, else the report's 2; .mtn
+    /// needs a step time >= 0.072 s).
+    #[arg(long, value_name = "K")]
+    pub steps_per_cycle: Option<usize>,
+    /// Drive cycles in the export, or loops of a face sequence (players loop it).
     #[arg(long, value_name = "C", default_value_t = 1)]
     pub cycles: usize,
     /// Exit radius of the strings on the moving mass, in m (default: mass.strings.exit_radius,
@@ -150,6 +156,7 @@ pub fn build(
     }
     let request = ScheduleRequest {
         ids: shape.ids.as_deref().map(parse_ids).transpose()?,
+        servo: shape.servo.clone(),
         pulley_radius_m: shape.pulley_radius,
         voltage_v: shape.voltage,
         load_derating: shape.load_derating,

@@ -105,6 +105,7 @@ impl Frame {
 pub fn passive(frame: Frame, mass: f64, slope_deg: f64, mu: f64, duration: f64) -> Config {
     Config {
         robust: None,
+        servos: None,
         frame: frame.config(mass),
         ground: GroundConfig {
             friction: mu,
@@ -155,6 +156,7 @@ pub fn with_mass(
 ) -> Config {
     Config {
         robust: None,
+        servos: None,
         frame: frame.config(frame_mass),
         ground: GroundConfig {
             friction: mu,

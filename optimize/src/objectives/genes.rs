@@ -6,7 +6,7 @@ use polyroll_model::Config;
 use polyroll_model::config::MassValue;
 
 /// The configuration fields a gene can set, with their units.
-pub const GENE_PATHS: [(&str, &str); 14] = [
+pub const GENE_PATHS: [(&str, &str); 15] = [
     ("drive.omega", "rad/s"),
     ("drive.r1", "m"),
     ("drive.r2", "m"),
@@ -14,6 +14,7 @@ pub const GENE_PATHS: [(&str, &str); 14] = [
     ("drive.offset_x", "m"),
     ("drive.offset_z", "m"),
     ("drive.theta0", "rad"),
+    ("drive.switch_phase", "rad"),
     ("mass.mass", "kg"),
     ("mass.radius", "m"),
     ("mass.damping", "N s/m"),
@@ -62,6 +63,9 @@ impl ConfigGene {
             "drive.offset_x" => config.drive.as_mut().ok_or_else(need_drive)?.offset[0] = value,
             "drive.offset_z" => config.drive.as_mut().ok_or_else(need_drive)?.offset[1] = value,
             "drive.theta0" => config.drive.as_mut().ok_or_else(need_drive)?.theta0 = value,
+            "drive.switch_phase" => {
+                config.drive.as_mut().ok_or_else(need_drive)?.switch_phase = value
+            }
             "mass.mass" => config.mass.as_mut().ok_or_else(need_mass)?.mass = value,
             "mass.radius" => config.mass.as_mut().ok_or_else(need_mass)?.radius = value,
             "mass.damping" => config.mass.as_mut().ok_or_else(need_mass)?.damping = value,

@@ -49,6 +49,28 @@ impl Default for PrototypeHardware {
     }
 }
 
+impl PrototypeHardware {
+    /// The hardware of `config`'s `[servos]` (servo, supply, pulley, poses per cycle), or the
+    /// default (the prototype as built, four poses a cycle) without one.
+    pub fn of(config: &Config) -> Result<Self, String> {
+        let Some(sv) = &config.servos else {
+            return Ok(Self::default());
+        };
+        let servo = ServoSpec::named(&sv.model)
+            .and_then(|s| s.with_supply_voltage(sv.voltage))
+            .map_err(|e| e.to_string())?;
+        let mapping = match sv.pulley_radius {
+            Some(r) => StringMapping::pulley(r).map_err(|e| e.to_string())?,
+            None => StringMapping::ReportEq13,
+        };
+        Ok(Self {
+            steps_per_cycle: sv.steps_per_cycle,
+            servo,
+            mapping,
+        })
+    }
+}
+
 /// Each limit is met with this margin: the speed, torque and travel a schedule needs are
 /// compared with 90 % of what the servo and the mapping give.
 pub const PROTOTYPE_MARGIN: f64 = 0.9;
@@ -79,9 +101,10 @@ pub fn prototype_fitness(config: &Config, hw: &PrototypeHardware) -> Result<f64,
     let n = geometry.string_count();
     let (mut lo, mut hi) = (vec![f64::INFINITY; n], vec![f64::NEG_INFINITY; n]);
     let mut lengths = vec![0.0; n];
-    let period = std::f64::consts::TAU / path.omega_rad_per_s();
-    for k in 0..TRAVEL_SAMPLES {
-        let t = path.start_time_s() + period * k as f64 / TRAVEL_SAMPLES as f64;
+    // Over the whole loop (a face sequence turns the path through N m cycles).
+    let (period, samples) = (path.loop_period_s(), TRAVEL_SAMPLES * path.loop_cycles());
+    for k in 0..samples {
+        let t = path.start_time_s() + period * k as f64 / samples as f64;
         geometry.lengths_m(path.mass_centre_m(t), &mut lengths);
         for ((l, a), b) in lengths.iter().zip(&mut lo).zip(&mut hi) {
             *a = a.min(*l);
@@ -172,16 +195,17 @@ impl SimObjective {
                     .drive
                     .as_ref()
                     .map_or("frame", |d| d.reference.as_str());
-                if reference != "frame" {
+                if reference != "frame" && reference != "sequence" {
                     return Err(format!(
                         "--objective prototype: drive.reference is {reference:?}, it must be \
-                         \"frame\" (the servos play one fixed loop: the prototype has no \
-                         sensor to turn it face by face; try the robust objective)"
+                         \"frame\" or \"sequence\" (the servos play one fixed loop: the \
+                         prototype has no sensor to turn it face by face; try the robust \
+                         objective)"
                     ));
                 }
                 SimScore::Prototype(
                     base.robust.clone().unwrap_or_default(),
-                    PrototypeHardware::default(),
+                    PrototypeHardware::of(&base)?,
                 )
             }
             other => {
