@@ -65,8 +65,9 @@ impl DrivePath {
     }
 
     /// The drive of a robot with a moving mass: its ellipse, and its face sequence if
-    /// `drive.reference = "sequence"`. A face or heading reference (a sensor picking the poses)
-    /// is no fixed path: an error.
+    /// `drive.reference = "sequence"`. (A face or heading reference is read as the frame's
+    /// axes: the kinematics of a spring design; a strings design with one has no schedule,
+    /// which `schedule_design` and `co_simulate` refuse.)
     pub fn from_robot(robot: &Robot) -> Result<Self, HardwareError> {
         let drive = robot
             .drive
@@ -74,7 +75,6 @@ impl DrivePath {
             .ok_or_else(|| HardwareError::InvalidSchedule {
                 reason: "the configuration has no [mass] and [drive]: nothing to schedule".into(),
             })?;
-        crate::design::fixed_loop_reference(&robot.config)?;
         let path = Self::new(drive.centre, drive.ellipse)?;
         Ok(
             match drive

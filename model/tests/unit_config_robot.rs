@@ -417,7 +417,7 @@ fn alternate_side_anchors() {
     }
 }
 
-/// The presets are the six the documentation lists, in its order; each parses, builds and
+/// The presets are the seven the documentation lists, in its order; each parses, builds and
 /// survives a TOML round trip unchanged; an unknown name is refused with the list.
 #[test]
 fn presets_listed_parse_build_and_round_trip() {
@@ -431,6 +431,7 @@ fn presets_listed_parse_build_and_round_trip() {
             "prototype-icosahedron",
             "octagon-rolling",
             "icosahedron-rolling",
+            "prototype-rolling",
         ]
     );
     for name in names.iter().copied() {

@@ -48,13 +48,20 @@ fn each_gene_sets_its_field_to_lo_plus_span_times_the_gene() {
             _ => (0.01, 0.05),
         };
         let genes = parse_genes(&format!("{path}={lo}:{hi}")).unwrap();
-        let objective = SimObjective::new(base.clone(), genes, SimScore::Nominal);
+        // (The switch phase times the open-loop face sequence only.)
+        let base = if path == "drive.switch_phase" {
+            preset("octagon-rolling", &["drive.reference=\"sequence\"".into()]).unwrap()
+        } else {
+            base.clone()
+        };
+        let objective = SimObjective::new(base, genes, SimScore::Nominal);
         let c = objective.config(&[0.25]).unwrap();
         // By hand: lo + (hi - lo) * 0.25.
         let want = lo + (hi - lo) * 0.25;
         let got = match path {
             "drive.offset_x" => c.drive.as_ref().unwrap().offset[0],
             "drive.offset_z" => c.drive.as_ref().unwrap().offset[1],
+            "drive.switch_phase" => c.drive.as_ref().unwrap().switch_phase,
             "frame.mass" => match c.frame.mass {
                 MassValue::Kg(m) => m,
                 _ => f64::NAN,

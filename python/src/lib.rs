@@ -9,7 +9,7 @@
 // pyo3's macros expand to the unsafe FFI glue of a CPython extension module.
 #![allow(unsafe_code)]
 
-use polyroll_hardware::{ScheduleRequest, ServoId, ServoSpec, schedule_design};
+use polyroll_hardware::{ScheduleRequest, ServoId, schedule_design};
 use polyroll_model::validate::{self, Level, Options};
 use polyroll_model::{Config, Robot, rollout};
 use pyo3::exceptions::PyValueError;
