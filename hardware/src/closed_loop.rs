@@ -227,7 +227,19 @@ pub fn closed_loop_check(
         });
     }
     let window_s = [start, start + whole_periods * period];
-    let tracking = Tracking::compare(&intended.trajectory, &executed.trajectory, omega, window_s);
+    let axes = |t: f64| {
+        schedule
+            .path()
+            .sequence()
+            .map_or(glam::DQuat::IDENTITY, |s| s.turn(t))
+    };
+    let tracking = Tracking::compare(
+        &intended.trajectory,
+        &executed.trajectory,
+        omega,
+        window_s,
+        axes,
+    );
 
     // Kinematic string error over the same samples: executed (quantised, speed-limited) against
     // the exact anchor-to-exit distances of the drive path.

@@ -68,6 +68,8 @@ pub struct DesignSchedule {
     pub report: ScheduleReport,
     /// The servo model.
     pub servo: ServoSpec,
+    /// Its name as a [`ServoSpec::named`] name ("ax12", "ax18a", "mx28").
+    pub servo_name: String,
     /// The robot the schedule was built for (with its strings).
     pub robot: Robot,
 }
@@ -144,6 +146,7 @@ pub fn schedule_design(
         schedule,
         report,
         servo: options.servo,
+        servo_name: servo.to_string(),
         robot,
     })
 }

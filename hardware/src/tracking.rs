@@ -17,6 +17,11 @@
 //!
 //! For `r_int = a cos(w t)` and `r_exec = b cos(w t - phi)` along one axis over whole periods:
 //! lag `phi`, ratio `b / a`. A positive lag means the executed motion trails.
+//!
+//! A face sequence turns the drive's axes by Q_j(t) each cycle (`drive.reference =
+//! "sequence"`), so that r(t) is periodic only over the whole loop and its component at w
+//! averages out; both motions are then taken in the drive's axes, `Q_j(t)^-1 r(t)`, where they
+//! are periodic at w again ([`Tracking::compare`]'s `axes`).
 
 use glam::{DQuat, DVec3};
 use polyroll_model::rollout::Sample;
@@ -41,16 +46,20 @@ pub struct Tracking {
 
 impl Tracking {
     /// Compares `executed` with `intended` (the same sample times, paired in order) over the
-    /// samples with `window_s[0] <= t < window_s[1]` (s, whole periods of `omega`, rad/s).
+    /// samples with `window_s[0] <= t < window_s[1]` (s, whole periods of `omega`, rad/s), in
+    /// the drive's axes `axes(t)` (frame coordinates: identity for a frame-fixed drive, Q_j(t)
+    /// for a face sequence).
     pub fn compare(
         intended: &[Sample],
         executed: &[Sample],
         omega: f64,
         window_s: [f64; 2],
+        axes: impl Fn(f64) -> DQuat,
     ) -> Self {
         let pairs = intended.iter().zip(executed).map(|(a, b)| {
             debug_assert!((a.t - b.t).abs() < 1e-9);
-            (a.t, mass_in_frame(a), mass_in_frame(b))
+            let undo = axes(a.t).conjugate();
+            (a.t, undo * mass_in_frame(a), undo * mass_in_frame(b))
         });
         Self::compare_positions(pairs, omega, window_s)
     }

@@ -31,6 +31,16 @@ fn the_prototype_gait_is_feasible_and_rolls_in_all_four_conditions() {
             let c = r.closed_loop.as_ref().unwrap();
             assert!(c.rolls, "{at}: the playback does not roll: {c:?}");
             assert!(c.faces_net >= 10 && c.hops_above_1cm == 0, "{at}");
+            // Tracking in the drive's axes (turned face by face with the sequence, where the
+            // motion is periodic at w): the executed mass follows the intended one in phase
+            // and amplitude. (In the frame's own axes the loop's turns average the component
+            // at w out: a ratio of 592 and an arbitrary phase.)
+            assert!(c.phase_lag_rad.abs() < 0.3, "{at}: lag {}", c.phase_lag_rad);
+            assert!(
+                (c.amplitude_ratio - 1.0).abs() < 0.2,
+                "{at}: ratio {}",
+                c.amplitude_ratio
+            );
             let co = &c.cosim.outcome;
             assert!(co.rolls, "{at}: the co-simulation does not roll: {co:?}");
             assert!(co.faces_net >= 10 && co.hops_above_1cm == 0, "{at}");

@@ -122,7 +122,10 @@ def test_validate_quick_passes():
 
 def test_presets_are_the_cli_list(cli):
     names = [name for name, _ in polyroll.presets()]
-    assert "octagon-rolling" in names and len(names) == 6
+    code, out, err = cli("presets")
+    assert code == 0, err
+    assert names == [line.split()[0] for line in out.splitlines() if line.strip()]
+    assert "prototype-rolling" in names and len(names) == 7
 
 
 @pytest.mark.parametrize("options,flags", [

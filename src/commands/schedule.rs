@@ -186,6 +186,7 @@ pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
         schedule,
         report,
         servo,
+        servo_name,
         robot,
     } = build(&args.source, &args.shape, !args.no_closed_loop)?;
     let write = report.feasible || args.allow_infeasible;
@@ -205,7 +206,18 @@ pub fn run(args: &ScheduleArgs) -> anyhow::Result<ExitCode> {
             &schedule,
             servo.speed_ceiling_units(),
             executed.as_deref(),
-            "AX-12+ schedule: one cycle",
+            &format!(
+                "{} schedule: {}",
+                match servo_name.as_str() {
+                    "ax18a" => "AX-18A",
+                    "mx28" => "MX-28",
+                    _ => "AX-12+",
+                },
+                match report.loop_cycles {
+                    1 => "one cycle".to_string(),
+                    n => format!("one loop of {n} drive cycles (the face sequence)"),
+                }
+            ),
         )?;
         std::fs::write(path, svg).with_context(|| format!("writing {}", path.display()))?;
     }

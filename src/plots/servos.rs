@@ -65,7 +65,15 @@ pub fn servos_svg(
             match executed {
                 // Goals as dots, the horns as executed as the line.
                 Some(horns) => {
-                    let line: Vec<(f64, f64)> = horns.iter().map(|(t, h)| (*t, h[i])).collect();
+                    // At most about 1000 points a servo (a 1 ms step over a 10-cycle loop
+                    // has 5600): the drawing is the same, the file ten times smaller.
+                    let every = horns.len().div_ceil(1000).max(1);
+                    let line: Vec<(f64, f64)> = horns
+                        .iter()
+                        .step_by(every)
+                        .chain(horns.last())
+                        .map(|(t, h)| (*t, h[i]))
+                        .collect();
                     c.draw_series(LineSeries::new(line, colour.stroke_width(2)))?
                         .label(label)
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
