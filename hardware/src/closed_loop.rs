@@ -252,7 +252,9 @@ pub fn closed_loop_check(
         .filter(|s| s.t >= window_s[0] && s.t < window_s[1])
     {
         playback.distances_m(sample.t, &mut executed_d);
-        geometry.lengths_m(schedule.path().mass_centre_m(sample.t), &mut intended_d);
+        schedule
+            .path()
+            .string_distances_m(&geometry, sample.t, &mut intended_d);
         for (e, i) in executed_d.iter().zip(&intended_d) {
             string_squared += (e - i).powi(2);
             string_count += 1;

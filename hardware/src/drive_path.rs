@@ -20,6 +20,9 @@ use glam::DVec3;
 use polyroll_model::Robot;
 use polyroll_model::drive::Ellipse;
 use polyroll_model::face_sequence::FaceSequence;
+use polyroll_model::suspension::{Suspension, string_trim};
+
+use crate::kinematics::StringGeometry;
 
 use crate::error::{HardwareError, check_finite, check_non_negative, check_positive};
 
@@ -30,6 +33,9 @@ pub struct DrivePath {
     ellipse: Ellipse,
     /// The open-loop face sequence, if the drive turns through one.
     sequence: Option<FaceSequence>,
+    /// Per-servo trims (a_i m, phi_i rad) of the strings' lengths, one per string or none
+    /// (`mass.strings.trims`).
+    trims: Vec<(f64, f64)>,
 }
 
 impl DrivePath {
@@ -53,6 +59,7 @@ impl DrivePath {
             centre_m,
             ellipse,
             sequence: None,
+            trims: Vec::new(),
         })
     }
 
@@ -75,17 +82,28 @@ impl DrivePath {
             .ok_or_else(|| HardwareError::InvalidSchedule {
                 reason: "the configuration has no [mass] and [drive]: nothing to schedule".into(),
             })?;
-        let path = Self::new(drive.centre, drive.ellipse)?;
-        Ok(
-            match drive
-                .face_reference
-                .as_ref()
-                .and_then(|r| r.sequence.clone())
-            {
-                Some(sequence) => path.with_sequence(sequence),
-                None => path,
-            },
-        )
+        let mut path = Self::new(drive.centre, drive.ellipse)?;
+        if let Some(sequence) = drive
+            .face_reference
+            .as_ref()
+            .and_then(|r| r.sequence.clone())
+        {
+            path = path.with_sequence(sequence);
+        }
+        if let Suspension::Strings { trims, .. } = &drive.suspension {
+            path.trims = trims.clone();
+        }
+        Ok(path)
+    }
+
+    /// The anchor-to-exit distances D_i the servos set at time `t` (s), in m, into `out`: those
+    /// of the mass centre's target c(t) ([`StringGeometry::lengths_m`]), plus each servo's
+    /// trim a_i cos(w t + theta0 + phi_i) if the design has trims.
+    pub fn string_distances_m(&self, geometry: &StringGeometry, t: f64, out: &mut [f64]) {
+        geometry.lengths_m(self.mass_centre_m(t), out);
+        for (d, &trim) in out.iter_mut().zip(&self.trims) {
+            *d += string_trim(&self.ellipse, trim, t).0;
+        }
     }
 
     /// The face sequence the path turns through, if any.
@@ -159,7 +177,7 @@ impl DrivePath {
     }
 
     /// The same path with both radii multiplied by `factor` (finite, >= 0): the amplitude
-    /// search's knob. Frequency, angle, phase and centre are unchanged.
+    /// search's knob. Frequency, angle, phase, centre and the servos' trims are unchanged.
     pub fn scaled(&self, factor: f64) -> Result<Self, HardwareError> {
         check_non_negative("amplitude scale", factor, "")?;
         let mut ellipse = self.ellipse;

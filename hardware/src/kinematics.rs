@@ -189,6 +189,7 @@ pub fn with_string_suspension(
         spring_rest_length: 0.0,
         exit_radius: exit_radius_m.unwrap_or(mass.radius),
         pretension: 5.0,
+        trims: Vec::new(),
     });
     Ok(config)
 }

@@ -171,7 +171,7 @@ impl ServoPlayback {
         debug_assert_eq!(out.len(), self.servo_count);
         let since = t - self.first_command_s;
         if since < 0.0 {
-            self.geometry.lengths_m(self.path.mass_centre_m(t), out);
+            self.path.string_distances_m(&self.geometry, t, out);
             for p in out.iter_mut() {
                 *p = self.tick_map.position_ticks_f64(*p);
             }
@@ -190,7 +190,7 @@ impl ServoPlayback {
     /// horn positions, or before the first command the exact ones.
     pub fn distances_m(&self, t: f64, out: &mut [f64]) {
         if self.before_first_command(t) {
-            self.geometry.lengths_m(self.path.mass_centre_m(t), out);
+            self.path.string_distances_m(&self.geometry, t, out);
             return;
         }
         self.positions_ticks(t, out);
@@ -253,8 +253,8 @@ impl StringLengths for ServoPlayback {
             } else {
                 (t - h, t + h)
             };
-            self.geometry.lengths_m(self.path.mass_centre_m(a), before);
-            self.geometry.lengths_m(self.path.mass_centre_m(b), out);
+            self.path.string_distances_m(&self.geometry, a, before);
+            self.path.string_distances_m(&self.geometry, b, out);
             for (r, l) in out.iter_mut().zip(before.iter()) {
                 *r = (*r - l) / (b - a);
             }

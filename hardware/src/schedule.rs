@@ -139,9 +139,8 @@ pub(crate) fn sample_cycle(
     let start = path.phase_zero_time_s(path.start_time_s() + step_s);
     let lengths = (0..steps_per_cycle * path.loop_cycles())
         .map(|j| {
-            let centre = path.mass_centre_m(start + j as f64 * step_s);
             let mut row = vec![0.0; geometry.string_count()];
-            geometry.lengths_m(centre, &mut row);
+            path.string_distances_m(geometry, start + j as f64 * step_s, &mut row);
             row
         })
         .collect();

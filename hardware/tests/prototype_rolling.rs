@@ -3,7 +3,7 @@
 //! feasible on speed and on torque with at least 10 % to spare, and rolling (at least 10 net
 //! faces forward in 30 s, no hop above 1 cm, the mass inside) both in the playback and in the
 //! two-way co-simulation, whose horns the servo model moves under the strings' tension.
-//! The design's `[servos]` (AX-18A at 11.1 V, 90 mm pulleys, 7 poses a cycle) is what the
+//! The design's `[servos]` (AX-18A at 11.1 V, 95 mm pulleys, 7 poses a cycle) is what the
 //! schedule is cut for; the .mtn plays it at the simulated frequency (80 ms steps, whole 8 ms
 //! units).
 

@@ -277,6 +277,13 @@ pub struct StringsConfig {
     /// Tension of every string at the rest point, in N, [0, 1e3].
     #[serde(default = "default_pretension")]
     pub pretension: f64,
+    /// Per-servo trims of the strings' lengths, `[amplitude a_i (m), phase phi_i (rad)]` for
+    /// string i: once the drive runs, L_i gains a_i cos(w t + theta0 + phi_i), a periodic
+    /// change of that servo's schedule alone (`suspension::string_trim`). Empty (default): none;
+    /// else at most one per string in string order (missing ones are 0), amplitudes
+    /// [-0.05, 0.05] m, phases [-2 pi, 2 pi].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub trims: Vec<[f64; 2]>,
 }
 
 fn default_anchors() -> String {
@@ -614,6 +621,23 @@ impl Config {
                     "m",
                 )?;
                 check_range("mass.strings.pretension", s.pretension, 0.0, 1e3, "N")?;
+                for (i, [a, phi]) in s.trims.iter().enumerate() {
+                    let tau = 2.0 * std::f64::consts::PI;
+                    check_range(
+                        &format!("mass.strings.trims[{i}] amplitude"),
+                        *a,
+                        -0.05,
+                        0.05,
+                        "m",
+                    )?;
+                    check_range(
+                        &format!("mass.strings.trims[{i}] phase"),
+                        *phi,
+                        -tau,
+                        tau,
+                        "rad",
+                    )?;
+                }
             }
             if m.suspension != "strings" && m.strings.is_some() {
                 return Err(ModelError::range(

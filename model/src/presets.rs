@@ -37,7 +37,7 @@ pub const PRESETS: [(&str, &str, &str); 7] = [
     ),
     (
         "prototype-rolling",
-        "the prototype rolling open loop: AX-18A servos, 90 mm pulleys, damped strings",
+        "the prototype rolling open loop: AX-18A servos, 95 mm pulleys, damped strings",
         include_str!("../presets/prototype-rolling.toml"),
     ),
 ];

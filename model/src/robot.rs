@@ -233,6 +233,15 @@ impl Robot {
                     let anchors = string_anchors(&geometry, &shape, &s.anchors)?;
                     let exits = anchors.iter().map(|a| a.normalize_or_zero()).collect();
                     b.add_containment(mass, frame, 0.3)?;
+                    if s.trims.len() > anchors.len() {
+                        return Err(ModelError::Config(format!(
+                            "mass.strings.trims has {} entries: at most one per string, {} \
+                             for this design",
+                            s.trims.len(),
+                            anchors.len()
+                        )));
+                    }
+                    let trims = s.trims.iter().map(|t| (t[0], t[1])).collect();
                     Suspension::Strings {
                         anchors,
                         exits,
@@ -242,6 +251,7 @@ impl Robot {
                         pretension: s.pretension,
                         damping: m.damping,
                         schedule: None,
+                        trims,
                     }
                 }
             };

@@ -107,7 +107,23 @@ pub enum Suspension {
         damping: f64,
         /// Externally supplied string lengths L_i(t); `None` derives them from the drive.
         schedule: Option<StringSchedule>,
+        /// Per-servo trims (a_i m, phi_i rad) added to the drive-derived lengths, one per
+        /// string or none ([`string_trim`]).
+        trims: Vec<(f64, f64)>,
     },
+}
+
+/// The trim of string i's length at time `t` (s) and its rate: (a cos(alpha + phi),
+/// -a w sin(alpha + phi)) in m and m/s, with alpha = w t + theta0 the drive's phase, zero before
+/// the drive starts; (a, phi) = `trim`. A periodic change of one servo's schedule: the same
+/// formula for the model's strings and for the servo schedule (`polyroll-hardware`).
+pub fn string_trim(ellipse: &Ellipse, trim: (f64, f64), t: f64) -> (f64, f64) {
+    if t < ellipse.start_time {
+        return (0.0, 0.0);
+    }
+    let (a, phi) = trim;
+    let angle = ellipse.omega * t + ellipse.theta0 + phi;
+    (a * angle.cos(), -a * ellipse.omega * angle.sin())
 }
 
 /// The suspension acting between `mass` and `frame` bodies, driven by `drive` about `centre`.
@@ -270,6 +286,7 @@ impl Drive {
             pretension,
             damping,
             schedule,
+            trims,
         } = &self.suspension
         else {
             return;
@@ -330,7 +347,13 @@ impl Drive {
                     } else {
                         0.0
                     };
-                    (l - rest_length - pretension / stiffness, rate)
+                    let (trim, trim_rate) = trims
+                        .get(i)
+                        .map_or((0.0, 0.0), |&tr| string_trim(&self.ellipse, tr, t));
+                    (
+                        l - rest_length - pretension / stiffness + trim,
+                        if damped { rate + trim_rate } else { 0.0 },
+                    )
                 }
             };
             let arm = f.orientation * (*u * *exit_radius);

@@ -285,6 +285,7 @@ fn strings_pull_only_with_pretension_and_rest_length() {
             pretension: 5.0,
             damping: 0.0,
             schedule: None,
+            trims: vec![],
         },
         centre: DVec3::ZERO,
         ellipse: ellipse(10.0, 0.0, 0.0, 0.0),
@@ -347,6 +348,7 @@ fn scheduled_string_lengths() {
             pretension: 5.0,
             damping: 0.0,
             schedule: Some(StringSchedule(Arc::new(Fixed(vec![0.1, -1.0])))),
+            trims: vec![],
         },
         centre: DVec3::ZERO,
         ellipse: ellipse(10.0, 0.0, 0.0, 0.0),
@@ -377,6 +379,7 @@ fn string_torque_acts_along_the_string() {
             pretension: 5.0,
             damping: 0.0,
             schedule: None,
+            trims: vec![],
         },
         centre: DVec3::ZERO,
         ellipse: ellipse(10.0, 0.0, 0.0, 0.0),
@@ -471,6 +474,7 @@ fn strings_damping_is_idle_on_the_drive_path() {
             pretension: 5.0,
             damping: 4.0,
             schedule: None,
+            trims: vec![],
         },
         centre: DVec3::ZERO,
         ellipse: e,
@@ -542,6 +546,7 @@ fn strings_damping_acts_on_the_stretch_rate() {
             pretension: t0,
             damping: c,
             schedule,
+            trims: vec![],
         },
         centre: DVec3::ZERO,
         ellipse: e,
@@ -671,4 +676,38 @@ fn strings_follow_the_drive_reference() {
         moved >= 30,
         "the face and heading references moved the target in {moved} of 40 poses"
     );
+}
+
+/// A per-servo trim (a, phi) lengthens string K alone by a cos(w t + theta0 + phi) once the
+/// drive runs (`mass.strings.trims`): with the mass at the drive's rest point every other string
+/// pulls with its pretension T0 = 5 N, string K with T0 - k_s a cos(...) (a longer string is
+/// less stretched); before the drive starts, all with T0. Too many trims are refused.
+#[test]
+fn a_trim_changes_one_strings_length_by_its_cosine() {
+    let sets = [
+        "mass.strings.trims=[[0.0, 0.0], [0.0, 0.0], [0.004, 0.7]]".to_string(),
+        "drive.r1=0.03".into(),
+    ];
+    let r = Robot::build(&preset("prototype-icosahedron", &sets).unwrap()).unwrap();
+    let d = r.drive.clone().unwrap();
+    let (k, omega, theta0) = (122.58, d.ellipse.omega, d.ellipse.theta0);
+    for t in [0.5, 1.3, 2.05] {
+        let mut s = r.state.clone();
+        s.time = t;
+        let rest = d.rest_point(t, &s);
+        s.bodies[r.mass.unwrap().0] = BodyState::at(rest);
+        let mut tensions = vec![0.0; 12];
+        d.string_tensions(t, &s, &mut tensions);
+        for (i, tension) in tensions.iter().enumerate() {
+            let want = if i == 2 && t >= 1.0 {
+                5.0 - k * 0.004 * (omega * t + theta0 + 0.7).cos()
+            } else {
+                5.0
+            };
+            close(&format!("t {t}, string {i}"), *tension, want);
+        }
+    }
+    let too_many = format!("mass.strings.trims=[{}]", vec!["[0.0, 0.0]"; 13].join(", "));
+    let e = Robot::build(&preset("prototype-icosahedron", &[too_many]).unwrap()).unwrap_err();
+    assert!(e.to_string().contains("at most one per string, 12"), "{e}");
 }

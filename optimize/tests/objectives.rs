@@ -72,6 +72,33 @@ fn each_gene_sets_its_field_to_lo_plus_span_times_the_gene() {
     }
 }
 
+/// Per-servo genes set string K's trim (1-based), padding the list with zero trims; an index
+/// out of 1..=64 or a design without strings is refused.
+#[test]
+fn per_servo_genes_set_one_strings_trim() {
+    let base = preset("prototype-icosahedron", &[]).unwrap();
+    let genes = parse_genes(
+        "mass.strings.trim_amplitude.3=-0.01:0.01,mass.strings.trim_phase.3=-1:1,\
+         mass.strings.trim_phase.5=0:2",
+    )
+    .unwrap();
+    let objective = SimObjective::new(base, genes, SimScore::Nominal);
+    let c = objective.config(&[0.75, 0.25, 0.5]).unwrap();
+    let trims = &c.mass.as_ref().unwrap().strings.as_ref().unwrap().trims;
+    assert_eq!(trims.len(), 5);
+    assert!((trims[2][0] - 0.005).abs() < 1e-12 && (trims[2][1] + 0.5).abs() < 1e-12);
+    assert_eq!(trims[4], [0.0, 1.0]);
+    assert_eq!(trims[0], [0.0, 0.0]);
+    assert!(parse_genes("mass.strings.trim_phase.0=0:1").is_err());
+    assert!(parse_genes("mass.strings.trim_phase.65=0:1").is_err());
+    let body = preset("octagon-rolling", &[]).unwrap();
+    let genes = parse_genes("mass.strings.trim_phase.1=0:1").unwrap();
+    let e = SimObjective::new(body, genes, SimScore::Nominal)
+        .config(&[0.5])
+        .unwrap_err();
+    assert!(e.contains("needs [mass.strings]"), "{e}");
+}
+
 #[test]
 fn the_robust_objective_is_the_worst_rollout_of_its_scenarios() {
     let base = preset(

@@ -24,6 +24,22 @@ pub const GENE_PATHS: [(&str, &str); 15] = [
     ("ground.friction", ""),
 ];
 
+/// Per-servo genes: `mass.strings.trim_amplitude.K` (m) and `mass.strings.trim_phase.K` (rad)
+/// set the trim of string K (1-based, string order) of `mass.strings.trims`: the string-length
+/// schedule of one servo, beyond the ellipse's.
+const TRIM_GENES: [(&str, &str, usize); 2] = [
+    ("mass.strings.trim_amplitude.", "m", 0),
+    ("mass.strings.trim_phase.", "rad", 1),
+];
+
+/// (string index from 0, 0 for the amplitude or 1 for the phase, unit) of a per-servo gene path.
+fn trim_gene(path: &str) -> Option<(usize, usize, &'static str)> {
+    TRIM_GENES.iter().find_map(|(prefix, unit, which)| {
+        let k: usize = path.strip_prefix(prefix)?.parse().ok()?;
+        (1..=64).contains(&k).then_some((k - 1, *which, *unit))
+    })
+}
+
 /// One gene: a configuration field and its bounds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConfigGene {
@@ -42,6 +58,7 @@ impl ConfigGene {
             .iter()
             .find(|(p, _)| *p == self.path)
             .map(|(_, u)| *u)
+            .or_else(|| trim_gene(&self.path).map(|(_, _, u)| u))
             .unwrap_or("");
         GeneSpec::new(self.path.clone(), self.lo, self.hi, unit)
     }
@@ -73,7 +90,21 @@ impl ConfigGene {
             "frame.edge_length" => config.frame.edge_length = value,
             "frame.mass" => config.frame.mass = MassValue::Kg(value),
             "ground.friction" => config.ground.friction = value,
-            other => return Err(format!("unknown gene field {other}")),
+            other => {
+                let (k, which, _) =
+                    trim_gene(other).ok_or_else(|| format!("unknown gene field {other}"))?;
+                let strings = config
+                    .mass
+                    .as_mut()
+                    .ok_or_else(need_mass)?
+                    .strings
+                    .as_mut()
+                    .ok_or_else(|| format!("gene {other} needs [mass.strings]"))?;
+                if strings.trims.len() <= k {
+                    strings.trims.resize(k + 1, [0.0, 0.0]);
+                }
+                strings.trims[k][which] = value;
+            }
         }
         Ok(())
     }
@@ -116,10 +147,11 @@ fn parse_gene_list(text: &str) -> Result<Vec<ConfigGene>, String> {
                 format!("--genes {item:?}: expected path=lo:hi, e.g. drive.omega=6:15")
             })?;
             let path = path.trim();
-            if !GENE_PATHS.iter().any(|(p, _)| *p == path) {
+            if !GENE_PATHS.iter().any(|(p, _)| *p == path) && trim_gene(path).is_none() {
                 let known: Vec<&str> = GENE_PATHS.iter().map(|(p, _)| *p).collect();
                 return Err(format!(
-                    "--genes: unknown field {path:?}; allowed: {}",
+                    "--genes: unknown field {path:?}; allowed: {}, and per servo K (1..=64) \
+                     mass.strings.trim_amplitude.K, mass.strings.trim_phase.K",
                     known.join(", ")
                 ));
             }

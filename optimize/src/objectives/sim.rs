@@ -105,7 +105,7 @@ pub fn prototype_fitness(config: &Config, hw: &PrototypeHardware) -> Result<f64,
     let (period, samples) = (path.loop_period_s(), TRAVEL_SAMPLES * path.loop_cycles());
     for k in 0..samples {
         let t = path.start_time_s() + period * k as f64 / samples as f64;
-        geometry.lengths_m(path.mass_centre_m(t), &mut lengths);
+        path.string_distances_m(&geometry, t, &mut lengths);
         for ((l, a), b) in lengths.iter().zip(&mut lo).zip(&mut hi) {
             *a = a.min(*l);
             *b = b.max(*l);
