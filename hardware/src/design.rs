@@ -60,6 +60,56 @@ impl Default for ScheduleRequest {
     }
 }
 
+/// The servos a schedule is cut for: each of a request's settings, else the design's
+/// `[servos]`, else the report's (an AX-12+ at 11.1 V, Eq. 13, two poses a cycle).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ServoSettings {
+    /// The servo's [`ServoSpec::named`] name.
+    pub name: String,
+    /// The servo at its supply voltage, with the request's load derating.
+    pub servo: ServoSpec,
+    /// String length to horn angle.
+    pub mapping: StringMapping,
+    /// K, poses per drive cycle.
+    pub steps_per_cycle: usize,
+}
+
+impl ServoSettings {
+    /// The settings of `request` over `config`'s `[servos]` (see the type).
+    pub fn of(config: &Config, request: &ScheduleRequest) -> Result<Self, HardwareError> {
+        let hw = config.servos.as_ref();
+        let name = request
+            .servo
+            .clone()
+            .or_else(|| hw.map(|h| h.model.clone()))
+            .unwrap_or_else(|| "ax12".into());
+        let voltage = request
+            .voltage_v
+            .or_else(|| hw.map(|h| h.voltage))
+            .unwrap_or(ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V);
+        let servo = ServoSpec::named(&name)?
+            .with_supply_voltage(voltage)?
+            .with_load_derating(request.load_derating)?;
+        let mapping = match request
+            .pulley_radius_m
+            .or_else(|| hw.and_then(|h| h.pulley_radius))
+        {
+            Some(radius) => StringMapping::pulley(radius)?,
+            None => StringMapping::ReportEq13,
+        };
+        let steps_per_cycle = request
+            .steps_per_cycle
+            .or_else(|| hw.map(|h| h.steps_per_cycle))
+            .unwrap_or(2);
+        Ok(Self {
+            name,
+            servo,
+            mapping,
+            steps_per_cycle,
+        })
+    }
+}
+
 /// A design's schedule, its report and the servo it was checked against.
 pub struct DesignSchedule {
     /// The schedule.
@@ -100,30 +150,10 @@ pub fn schedule_design(
     if let Some(ids) = &request.ids {
         options.servo_ids = ids.clone();
     }
-    // Each setting: the request's, else the design's [servos], else the report's.
-    let hw = config.servos.as_ref();
-    if let Some(radius) = request
-        .pulley_radius_m
-        .or_else(|| hw.and_then(|h| h.pulley_radius))
-    {
-        options.mapping = StringMapping::pulley(radius)?;
-    }
-    let servo = request
-        .servo
-        .as_deref()
-        .or_else(|| hw.map(|h| h.model.as_str()))
-        .unwrap_or("ax12");
-    let voltage = request
-        .voltage_v
-        .or_else(|| hw.map(|h| h.voltage))
-        .unwrap_or(ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V);
-    options.servo = ServoSpec::named(servo)?
-        .with_supply_voltage(voltage)?
-        .with_load_derating(request.load_derating)?;
-    options.steps_per_cycle = request
-        .steps_per_cycle
-        .or_else(|| hw.map(|h| h.steps_per_cycle))
-        .unwrap_or(2);
+    let hw = ServoSettings::of(&config, request)?;
+    options.mapping = hw.mapping;
+    options.servo = hw.servo;
+    options.steps_per_cycle = hw.steps_per_cycle;
     options.cycles = request.cycles;
     if request.no_speed_control {
         options.speed_command = SpeedCommand::NoSpeedControl;
@@ -146,7 +176,7 @@ pub fn schedule_design(
         schedule,
         report,
         servo: options.servo,
-        servo_name: servo.to_string(),
+        servo_name: hw.name,
         robot,
     })
 }

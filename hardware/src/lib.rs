@@ -126,7 +126,7 @@ pub mod units;
 
 pub use closed_loop::{ClosedLoopReport, RunOutcome, closed_loop_check, robot_with_string_lengths};
 pub use cosim::{CoSimReport, co_simulate, executed_cycle};
-pub use design::{DesignSchedule, ScheduleRequest, schedule_design, string_count};
+pub use design::{DesignSchedule, ScheduleRequest, ServoSettings, schedule_design, string_count};
 pub use drive_path::DrivePath;
 pub use error::HardwareError;
 pub use export_csv::{CsvSchedule, parse_schedule_csv, schedule_to_csv};

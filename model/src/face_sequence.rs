@@ -161,31 +161,25 @@ fn ideal_roll(
                 // outward normal n.
                 let d_in = (midpoint(e_in) - c).normalize();
                 let n = faces[face].normal;
-                let mut options: Vec<([usize; 2], f64, f64)> = edges_of(face)
+                let options: Vec<([usize; 2], f64, f64)> = edges_of(face)
                     .filter(|&e| !same(e, e_in))
                     .map(|e| {
                         let d = (midpoint(e) - c).normalize();
                         (e, d.dot(d_in), d_in.cross(d).dot(n))
                     })
                     .collect();
-                options.sort_by(|a, b| a.1.total_cmp(&b.1));
-                let tied: Vec<_> = options
-                    .iter()
-                    .filter(|o| o.1 < options[0].1 + 1e-9)
-                    .collect();
+                let lowest = options.iter().map(|o| o.1).fold(f64::INFINITY, f64::min);
+                let tied: Vec<_> = options.iter().filter(|o| o.1 < lowest + 1e-9).collect();
+                // One edge (a square, a prism's side) or two tied (a triangle, a pentagon):
+                // then the left one and the right one in turn.
+                let side = if left { 1.0 } else { -1.0 };
                 if tied.len() > 1 {
-                    let pick = tied
-                        .iter()
-                        .max_by(|a, b| {
-                            let (sa, sb) = if left { (a.2, b.2) } else { (-a.2, -b.2) };
-                            sa.total_cmp(&sb)
-                        })
-                        .map(|o| o.0);
                     left = !left;
-                    pick.unwrap_or(options[0].0)
-                } else {
-                    options[0].0
                 }
+                tied.iter()
+                    .max_by(|a, b| (side * a.2).total_cmp(&(side * b.2)))
+                    .map(|o| o.0)
+                    .expect("a face has edges besides the one it was entered by")
             }
         };
         // Drive turn for this face: aim +x at the exit edge, in the world of pose r.

@@ -11,7 +11,8 @@ use crate::objective::Objective;
 use polyroll_hardware::servo::ServoSpec;
 use polyroll_hardware::servo_model::ControlSettings;
 use polyroll_hardware::{
-    DrivePath, Feasibility, Schedule, ScheduleOptions, StringGeometry, StringMapping, co_simulate,
+    DrivePath, Feasibility, Schedule, ScheduleOptions, ScheduleRequest, ServoSettings,
+    StringGeometry, StringMapping, co_simulate,
 };
 use polyroll_model::config::{MassValue, RobustConfig};
 use polyroll_model::{Config, Robot, rollout};
@@ -53,20 +54,15 @@ impl PrototypeHardware {
     /// The hardware of `config`'s `[servos]` (servo, supply, pulley, poses per cycle), or the
     /// default (the prototype as built, four poses a cycle) without one.
     pub fn of(config: &Config) -> Result<Self, String> {
-        let Some(sv) = &config.servos else {
+        if config.servos.is_none() {
             return Ok(Self::default());
-        };
-        let servo = ServoSpec::named(&sv.model)
-            .and_then(|s| s.with_supply_voltage(sv.voltage))
-            .map_err(|e| e.to_string())?;
-        let mapping = match sv.pulley_radius {
-            Some(r) => StringMapping::pulley(r).map_err(|e| e.to_string())?,
-            None => StringMapping::ReportEq13,
-        };
+        }
+        let hw =
+            ServoSettings::of(config, &ScheduleRequest::default()).map_err(|e| e.to_string())?;
         Ok(Self {
-            steps_per_cycle: sv.steps_per_cycle,
-            servo,
-            mapping,
+            steps_per_cycle: hw.steps_per_cycle,
+            servo: hw.servo,
+            mapping: hw.mapping,
         })
     }
 }
