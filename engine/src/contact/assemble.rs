@@ -116,7 +116,9 @@ pub(crate) fn assemble(
                 for kb in 0..3 {
                     let mut v = 0.0;
                     for (bi, bj, sign, ang_i, ang_w_j, im) in sides {
-                        if bi == bj {
+                        // A body both rows act on; not a static one (the ground), whose 1/m
+                        // (0 exactly only for a body that does not move) and I^-1 are 0.
+                        if bi == bj && im != 0.0 {
                             v += sign * im * di[ka].dot(dj[kb]) + ang_i[ka].dot(ang_w_j[kb]);
                         }
                     }
