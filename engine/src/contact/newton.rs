@@ -28,6 +28,12 @@ pub(crate) struct NewtonScratch {
     trial: Vec<f64>,
     trial_w: Vec<f64>,
     trial_f: Vec<f64>,
+    /// Row indices of the unknowns of the step (3 per contact kept).
+    active: Vec<usize>,
+    /// The step dl, on every row (0 on those not kept).
+    step: Vec<f64>,
+    /// W dl, the change of w along a Newton step.
+    w_step: Vec<f64>,
     /// G, kept for the damped step (the LU overwrites its copy).
     g: Vec<f64>,
     lu: DenseLu,
@@ -43,9 +49,12 @@ impl NewtonScratch {
             &mut self.trial,
             &mut self.trial_w,
             &mut self.trial_f,
+            &mut self.w_step,
+            &mut self.step,
         ] {
             v.reserve(d);
         }
+        self.active.reserve(d);
         self.rho.reserve(m);
         self.g.reserve(d * d);
         self.lu.reserve(d);
@@ -112,13 +121,12 @@ pub(crate) fn residual(
     norm
 }
 
-/// Armijo line search along `s.lu.rhs` on psi = 1/2 ||F||^2 (a descent direction): accepts
+/// Armijo line search along `s.step` on psi = 1/2 ||F||^2 (a descent direction): accepts
 /// the first step length 2^-k with psi decreasing by 2e-4 of its slope, updating `lambda`,
-/// `s.w`, `s.f` and `norm`. False if none of 12 halvings does.
-#[allow(clippy::too_many_arguments)]
+/// `s.w`, `s.f` and `norm`. False if none of 12 halvings does. w is linear in lambda, so a
+/// trial's w + alpha W dl costs one product W dl for all the trials of a step.
 fn line_search(
     n_mat: &[f64],
-    r: &[f64],
     contacts: &[Contact],
     eps: f64,
     psi: f64,
@@ -126,12 +134,27 @@ fn line_search(
     lambda: &mut [f64],
     norm: &mut f64,
 ) -> bool {
+    let dim = lambda.len();
+    s.w_step.clear();
+    s.w_step.resize(dim, 0.0);
+    for (j, dl) in s.step.iter().enumerate() {
+        if *dl == 0.0 {
+            continue;
+        }
+        let col = &n_mat[j * dim..(j + 1) * dim];
+        for (wk, nk) in s.w_step.iter_mut().zip(col) {
+            *wk += nk * dl;
+        }
+        s.w_step[j] += eps * n_mat[j * dim + j] * dl;
+    }
     let mut alpha = 1.0;
     for _ in 0..12 {
         s.trial.clear();
         s.trial
-            .extend(lambda.iter().zip(&s.lu.rhs).map(|(l, d)| l + alpha * d));
-        velocity(n_mat, r, eps, &s.trial, &mut s.trial_w);
+            .extend(lambda.iter().zip(&s.step).map(|(l, d)| l + alpha * d));
+        s.trial_w.clear();
+        s.trial_w
+            .extend(s.w.iter().zip(&s.w_step).map(|(w, dw)| w + alpha * dw));
         let trial_norm = residual(contacts, &s.rho, &s.trial, &s.trial_w, &mut s.trial_f);
         let trial_psi = s.trial_f.iter().map(|x| x * x).sum::<f64>();
         if trial_psi <= (1.0 - 2e-4 * alpha) * psi {
@@ -144,6 +167,15 @@ fn line_search(
         alpha *= 0.5;
     }
     false
+}
+
+/// `step` on all `dim` rows: `x` on the rows of `active`, 0 elsewhere.
+fn scatter(active: &[usize], x: &[f64], dim: usize, step: &mut Vec<f64>) {
+    step.clear();
+    step.resize(dim, 0.0);
+    for (&k, v) in active.iter().zip(x) {
+        step[k] = *v;
+    }
 }
 
 /// Newton iteration from `lambda` (in: the start, out: the last iterate), at most
@@ -174,16 +206,30 @@ pub(crate) fn solve(
     };
     while !result.converged && result.iterations < max_iterations {
         result.iterations += 1;
-        // Generalised Jacobian G (column-major) and the right-hand side -F.
-        s.lu.reset(dim);
-        for (i, c) in contacts.iter().enumerate() {
+        // The unknowns of this step: every contact but those open (a <= 0) without an
+        // impulse, whose F is 0 and whose rows of G are the identity's, so that their step is
+        // 0 and the rest of the system does not depend on them. (A contact within the margin
+        // that stays open, beside an edge or a face that pushes, is the common case.)
+        s.active.clear();
+        for i in 0..m {
             let k = 3 * i;
+            let open = lambda[k] - s.rho[i] * s.w[k] <= 0.0;
+            if !(open && lambda[k..k + 3].iter().all(|l| *l == 0.0)) {
+                s.active.extend([k, k + 1, k + 2]);
+            }
+        }
+        let da = s.active.len();
+        // Generalised Jacobian G (column-major, da x da) and the right-hand side -F.
+        s.lu.reset(da);
+        for e in (0..da).step_by(3) {
+            let k = s.active[e];
+            let (i, c) = (k / 3, &contacts[k / 3]);
             let rho = s.rho[i];
             let mu = c.friction;
             let a = lambda[k] - rho * s.w[k];
             // Normal row: rho W_n. if a > 0, else the identity row.
-            for j in 0..dim {
-                s.lu.a[j * dim + k] = if a > 0.0 {
+            for (u, &j) in s.active.iter().enumerate() {
+                s.lu.a[u * da + e] = if a > 0.0 {
                     rho * entry(k, j)
                 } else if j == k {
                     1.0
@@ -197,58 +243,63 @@ pub(crate) fn solve(
             );
             let b = mu * a.max(0.0);
             let zn = crate::math::planar_norm(z1, z2);
-            for j in 0..dim {
-                let e = |row: usize| if j == row { 1.0 } else { 0.0 };
+            for (u, &j) in s.active.iter().enumerate() {
+                let e_ = |row: usize| if j == row { 1.0 } else { 0.0 };
                 let (g1, g2) = if zn <= b && b > 0.0 {
                     // Stick: F_t = rho w_t.
                     (rho * entry(k + 1, j), rho * entry(k + 2, j))
                 } else if b > 0.0 {
                     // Slide: F_t = lambda_t - b z/|z|.
                     let (u1, u2) = (z1 / zn, z2 / zn);
-                    let dz1 = e(k + 1) - rho * entry(k + 1, j);
-                    let dz2 = e(k + 2) - rho * entry(k + 2, j);
-                    let db = mu * (e(k) - rho * entry(k, j));
+                    let dz1 = e_(k + 1) - rho * entry(k + 1, j);
+                    let dz2 = e_(k + 2) - rho * entry(k + 2, j);
+                    let db = mu * (e_(k) - rho * entry(k, j));
                     let proj = u1 * dz1 + u2 * dz2;
                     let q = b / zn;
                     (
-                        e(k + 1) - u1 * db - q * (dz1 - u1 * proj),
-                        e(k + 2) - u2 * db - q * (dz2 - u2 * proj),
+                        e_(k + 1) - u1 * db - q * (dz1 - u1 * proj),
+                        e_(k + 2) - u2 * db - q * (dz2 - u2 * proj),
                     )
                 } else {
                     // No friction bound: F_t = lambda_t.
-                    (e(k + 1), e(k + 2))
+                    (e_(k + 1), e_(k + 2))
                 };
-                s.lu.a[j * dim + k + 1] = g1;
-                s.lu.a[j * dim + k + 2] = g2;
+                s.lu.a[u * da + e + 1] = g1;
+                s.lu.a[u * da + e + 2] = g2;
             }
         }
-        s.lu.rhs.extend(s.f.iter().map(|x| -x));
+        s.lu.rhs.extend(s.active.iter().map(|&k| -s.f[k]));
         s.g.clear();
         s.g.extend_from_slice(&s.lu.a);
         let psi = s.f.iter().map(|x| x * x).sum::<f64>();
-        let mut accepted =
-            s.lu.solve(dim) && line_search(n_mat, r, contacts, eps, psi, s, lambda, &mut norm);
+        let mut accepted = s.lu.solve(da) && {
+            scatter(&s.active, &s.lu.rhs, dim, &mut s.step);
+            line_search(n_mat, contacts, eps, psi, s, lambda, &mut norm)
+        };
         if !accepted {
             // Near a kink, or with G nearly singular (the contacts of one rigid edge), the
             // Newton direction may not descend: take the Levenberg-Marquardt step
             // (G^T G + tau I) d = -G^T F instead, which always does for small enough steps.
-            let trace: f64 = (0..dim)
-                .map(|j| (0..dim).map(|k| s.g[j * dim + k].powi(2)).sum::<f64>())
+            let g = &s.g;
+            let trace: f64 = (0..da)
+                .map(|j| (0..da).map(|k| g[j * da + k].powi(2)).sum::<f64>())
                 .sum();
-            let tau = 1e-6 * trace / dim as f64;
-            s.lu.reset(dim);
-            for j in 0..dim {
-                for i in 0..dim {
-                    let gtg: f64 = (0..dim).map(|k| s.g[i * dim + k] * s.g[j * dim + k]).sum();
-                    s.lu.a[j * dim + i] = gtg + if i == j { tau } else { 0.0 };
+            let tau = 1e-6 * trace / da as f64;
+            s.lu.reset(da);
+            for j in 0..da {
+                for i in 0..da {
+                    let gtg: f64 = (0..da).map(|k| g[i * da + k] * g[j * da + k]).sum();
+                    s.lu.a[j * da + i] = gtg + if i == j { tau } else { 0.0 };
                 }
             }
-            for i in 0..dim {
-                let gtf: f64 = (0..dim).map(|k| s.g[i * dim + k] * s.f[k]).sum();
+            for i in 0..da {
+                let gtf: f64 = (0..da).map(|k| g[i * da + k] * s.f[s.active[k]]).sum();
                 s.lu.rhs.push(-gtf);
             }
-            accepted =
-                s.lu.solve(dim) && line_search(n_mat, r, contacts, eps, psi, s, lambda, &mut norm);
+            accepted = s.lu.solve(da) && {
+                scatter(&s.active, &s.lu.rhs, dim, &mut s.step);
+                line_search(n_mat, contacts, eps, psi, s, lambda, &mut norm)
+            };
         }
         if !accepted {
             break;
