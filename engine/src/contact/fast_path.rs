@@ -11,8 +11,9 @@
 //! Such a point satisfies the strictly convex QP's KKT conditions for that bound, so it *is* the
 //! QP's unique solution and a fixed point of the lagged-cone iteration. A wrong guess is
 //! corrected (stick -> slide when it leaves its cone, slide -> stick when the slip reverses,
-//! the slip direction updated, pushing -> open, closing -> stick) for a few attempts; then
-//! clarabel takes over. A frictionless contact (mu = 0) sticks only in its normal row.
+//! the slip direction updated, pushing -> open, closing -> stick) for a few attempts, or until
+//! the corrections lead back to modes already tried (a cycle); then the Newton iteration
+//! takes over. A frictionless contact (mu = 0) sticks only in its normal row.
 //!
 //! (N, r, mu, guess) => (lambda, accepted)
 
@@ -39,6 +40,8 @@ pub(crate) struct FastPathScratch {
     cols: Vec<(usize, Guess)>,
     rows: Vec<usize>,
     lu: DenseLu,
+    /// The modes of the guesses tried in this solve, hashed (for [`modes_hash`]).
+    tried: Vec<u64>,
 }
 
 impl FastPathScratch {
@@ -48,7 +51,22 @@ impl FastPathScratch {
         self.cols.reserve(3 * m);
         self.rows.reserve(3 * m);
         self.lu.reserve(3 * m);
+        // One entry an attempt: the solve's budgets are at most 20.
+        self.tried.reserve(32);
     }
+}
+
+/// The modes of a guess (open, stick, slide; not the directions) as a number: exact for up to
+/// 32 contacts, a hash beyond (where two guesses that collide only end the attempts early).
+fn modes_hash(guess: &[Guess]) -> u64 {
+    guess.iter().fold(0u64, |h, g| {
+        let code = match g {
+            Guess::Open => 0,
+            Guess::Stick => 1,
+            Guess::Slide(_) => 2,
+        };
+        h.rotate_left(2) ^ code
+    })
 }
 
 /// Outcome of a fast-path attempt sequence.
@@ -102,7 +120,9 @@ pub(crate) fn solve(
     let slip_tol = IMPENDING_SLIP * v_scale;
     let mut attempts = 0;
     let mut refusal = None;
+    scratch.tried.clear();
     while attempts < budget.max {
+        scratch.tried.push(modes_hash(&scratch.guess));
         attempts += 1;
         lambda.iter_mut().for_each(|l| *l = 0.0);
         if !solve_guess(n_mat, r, dim, contacts, regularization, scratch, lambda) {
@@ -170,6 +190,12 @@ pub(crate) fn solve(
         // converges quadratically from this attempt. The other corrections are discrete
         // (a mode changes) and usually finish within an attempt or two.
         if budget.until_turned && turned_only {
+            break;
+        }
+        // A mode change back to modes already tried is a cycle (the corrections of the
+        // contacts of one rigid face can chase each other: all stick, all slide, one opens,
+        // all stick): more attempts repeat it, and the Newton iteration takes over.
+        if !turned_only && scratch.tried.contains(&modes_hash(&scratch.guess)) {
             break;
         }
     }
@@ -249,4 +275,34 @@ fn solve_guess(
         }
     }
     lambda.iter().all(|l| l.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The modes' number tells every pattern of up to 32 contacts apart, and ignores the
+    /// slip directions (a turned direction is not a change of modes).
+    #[test]
+    fn the_modes_number_tells_patterns_apart_but_not_directions() {
+        let (o, s, d) = (Guess::Open, Guess::Stick, Guess::Slide([1.0, 0.0]));
+        let patterns = [
+            [s, s, s],
+            [d, d, d],
+            [s, o, s],
+            [o, s, s],
+            [s, s, o],
+            [d, s, s],
+        ];
+        for (i, a) in patterns.iter().enumerate() {
+            for b in &patterns[i + 1..] {
+                assert_ne!(modes_hash(a), modes_hash(b), "{a:?} and {b:?}");
+            }
+        }
+        let turned = [Guess::Slide([0.0, 1.0]), d, d];
+        assert_eq!(modes_hash(&turned), modes_hash(&[d, d, d]));
+        let long: Vec<Guess> = (0..32).map(|k| if k == 31 { o } else { s }).collect();
+        let other: Vec<Guess> = (0..32).map(|k| if k == 0 { o } else { s }).collect();
+        assert_ne!(modes_hash(&long), modes_hash(&other));
+    }
 }
