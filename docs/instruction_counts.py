@@ -14,7 +14,7 @@ per step in `World::step` and in its contact solves, and the sub-steps and solve
     python3 docs/instruction_counts.py /tmp/base/target/release/examples/stage_profile \\
         target/release/examples/stage_profile
 
-(needs valgrind; about 10 s a rollout.)
+(needs valgrind; about 10 s a rollout. PRESETS=a,b to measure only some presets.)
 """
 import os
 import re
@@ -22,8 +22,9 @@ import subprocess
 import sys
 import tempfile
 
-PRESETS = ["octagon-rolling", "icosahedron-rolling", "seed-octagon-table4",
-           "seed-icosahedron-manual", "prototype-icosahedron", "seed-matlab-single"]
+PRESETS = os.environ.get("PRESETS", ",".join([
+    "octagon-rolling", "icosahedron-rolling", "seed-octagon-table4", "seed-icosahedron-manual",
+    "prototype-icosahedron", "seed-matlab-single", "prototype-rolling"])).split(",")
 
 
 def inclusive(out_file, symbol):

@@ -10,6 +10,8 @@ lagged cone (after).
     cargo build --release
     git worktree add /tmp/base BASE && (cd /tmp/base && cargo build --release)
     python3 docs/performance_table.py /tmp/base/target/release/polyroll target/release/polyroll
+
+(PRESETS=a,b to measure only some presets.)
 """
 import json
 import os
@@ -17,8 +19,9 @@ import statistics
 import subprocess
 import sys
 
-PRESETS = ["octagon-rolling", "icosahedron-rolling", "seed-octagon-table4",
-           "seed-icosahedron-manual", "prototype-icosahedron", "seed-matlab-single"]
+PRESETS = os.environ.get("PRESETS", ",".join([
+    "octagon-rolling", "icosahedron-rolling", "seed-octagon-table4", "seed-icosahedron-manual",
+    "prototype-icosahedron", "seed-matlab-single", "prototype-rolling"])).split(",")
 
 
 def run(binary, preset, dt, duration):

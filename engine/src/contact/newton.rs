@@ -221,15 +221,15 @@ pub(crate) fn solve(
         let da = s.active.len();
         // Generalised Jacobian G (column-major, da x da) and the right-hand side -F.
         s.lu.reset(da);
-        for e in (0..da).step_by(3) {
-            let k = s.active[e];
+        for ek in (0..da).step_by(3) {
+            let k = s.active[ek];
             let (i, c) = (k / 3, &contacts[k / 3]);
             let rho = s.rho[i];
             let mu = c.friction;
             let a = lambda[k] - rho * s.w[k];
             // Normal row: rho W_n. if a > 0, else the identity row.
             for (u, &j) in s.active.iter().enumerate() {
-                s.lu.a[u * da + e] = if a > 0.0 {
+                s.lu.a[u * da + ek] = if a > 0.0 {
                     rho * entry(k, j)
                 } else if j == k {
                     1.0
@@ -244,28 +244,28 @@ pub(crate) fn solve(
             let b = mu * a.max(0.0);
             let zn = crate::math::planar_norm(z1, z2);
             for (u, &j) in s.active.iter().enumerate() {
-                let e_ = |row: usize| if j == row { 1.0 } else { 0.0 };
+                let e = |row: usize| if j == row { 1.0 } else { 0.0 };
                 let (g1, g2) = if zn <= b && b > 0.0 {
                     // Stick: F_t = rho w_t.
                     (rho * entry(k + 1, j), rho * entry(k + 2, j))
                 } else if b > 0.0 {
                     // Slide: F_t = lambda_t - b z/|z|.
                     let (u1, u2) = (z1 / zn, z2 / zn);
-                    let dz1 = e_(k + 1) - rho * entry(k + 1, j);
-                    let dz2 = e_(k + 2) - rho * entry(k + 2, j);
-                    let db = mu * (e_(k) - rho * entry(k, j));
+                    let dz1 = e(k + 1) - rho * entry(k + 1, j);
+                    let dz2 = e(k + 2) - rho * entry(k + 2, j);
+                    let db = mu * (e(k) - rho * entry(k, j));
                     let proj = u1 * dz1 + u2 * dz2;
                     let q = b / zn;
                     (
-                        e_(k + 1) - u1 * db - q * (dz1 - u1 * proj),
-                        e_(k + 2) - u2 * db - q * (dz2 - u2 * proj),
+                        e(k + 1) - u1 * db - q * (dz1 - u1 * proj),
+                        e(k + 2) - u2 * db - q * (dz2 - u2 * proj),
                     )
                 } else {
                     // No friction bound: F_t = lambda_t.
-                    (e_(k + 1), e_(k + 2))
+                    (e(k + 1), e(k + 2))
                 };
-                s.lu.a[u * da + e + 1] = g1;
-                s.lu.a[u * da + e + 2] = g2;
+                s.lu.a[u * da + ek + 1] = g1;
+                s.lu.a[u * da + ek + 2] = g2;
             }
         }
         s.lu.rhs.extend(s.active.iter().map(|&k| -s.f[k]));
