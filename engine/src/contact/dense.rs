@@ -100,8 +100,9 @@ impl DenseLu {
     /// substitution on `rhs` as it goes, then back substitution: the same pivoting and the
     /// same zero-pivot test as the faer path. Each size has its own copy with the dimension a
     /// constant, so that the compiler drops the bounds checks and unrolls the short inner
-    /// loops (a 9 x 9 system, a face's three contacts, took 2 840 instructions with the
-    /// dimension a variable); the arithmetic, and so every result, is the same for all sizes.
+    /// loops: the icosahedron gait's systems (mostly 6 x 6 and 9 x 9, the contacts of an edge
+    /// or a face) take a third fewer instructions than with the dimension a variable. The
+    /// arithmetic, and so every result, is the same for all sizes.
     fn solve_small(&mut self, d: usize) -> bool {
         let (a, b) = (&mut self.a[..d * d], &mut self.rhs[..d]);
         macro_rules! sized {
