@@ -49,8 +49,8 @@ pub mod world;
 
 pub use body::{Body, BodyId, BodyKind, PrescribedMotion};
 pub use contact::{
-    Contact, ContactParams, ImpulseProblem, ImpulseSolver, PairKind, QpStatus, Refusal, SolvePath,
-    SolveStats,
+    Contact, ContactParams, ImpulseProblem, ImpulseSolver, PairKind, QpStatus, RecordedSolve,
+    Refusal, SolvePath, SolveStats,
 };
 pub use error::{BuildError, StepError};
 pub use force::{AnchorPoint, Attachment, ForceCallback, MovingPoint, Spring, Wrench};

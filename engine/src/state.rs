@@ -36,7 +36,7 @@ impl BodyState {
 
 /// Contact impulses of the previous step, by stable feature id: the warm start of the contact
 /// solver. Part of the state so that a cloned state reproduces a run bit for bit.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ContactMemory {
     /// Stable id of the contact feature (pair and vertex/face).
     pub feature: u64,

@@ -202,6 +202,8 @@ pub struct World {
     step_length: f64,
     /// Whether every solve's answer is audited against the KKT conditions.
     audit: bool,
+    /// Every solve's problem and warm start, when the world records them.
+    recorded: Option<Vec<contact::RecordedSolve>>,
 }
 
 /// Contact counts whose clarabel solvers a world builds up front.
@@ -289,6 +291,7 @@ impl World {
             excluding: false,
             step_length: 0.0,
             audit: false,
+            recorded: None,
         })
     }
 
@@ -396,6 +399,21 @@ impl World {
     /// [`StepStats::max_kkt_residual`]. Off by default (it costs a Delassus product a solve).
     pub fn set_kkt_audit(&mut self, on: bool) {
         self.audit = on;
+    }
+
+    /// Records every contact solve from now on (`on`), or stops and forgets them. Recording
+    /// allocates inside `step` (a copy of each problem); it is for solver studies, off by
+    /// default.
+    pub fn record_solves(&mut self, on: bool) {
+        self.recorded = on.then(Vec::new);
+    }
+
+    /// The solves recorded since recording began or since the last call, oldest first.
+    pub fn take_recorded_solves(&mut self) -> Vec<contact::RecordedSolve> {
+        self.recorded
+            .as_mut()
+            .map(std::mem::take)
+            .unwrap_or_default()
     }
 
     /// Runs `steps` steps of `h` seconds, stopping at the first error.
@@ -685,6 +703,18 @@ impl World {
     /// Solve: (N, r, warm start) => lambda, counted in the step statistics.
     fn solve(&mut self) -> Result<(), StepError> {
         let ws = &mut self.workspace;
+        if let Some(recorded) = &mut self.recorded {
+            if !ws.contacts.is_empty() {
+                recorded.push(contact::RecordedSolve {
+                    problem: contact::ImpulseProblem {
+                        delassus: ws.n_mat.clone(),
+                        free_velocity: ws.r.clone(),
+                        contacts: ws.contacts.clone(),
+                    },
+                    warm_start: self.state.contacts.clone(),
+                });
+            }
+        }
         let solve = contact::solve::solve(
             &ws.n_mat,
             &ws.r,

@@ -165,7 +165,7 @@ impl ContactParams {
 }
 
 /// One contact point found this step.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Contact {
     /// Index of the collision pair it came from.
     pub pair: usize,
@@ -316,7 +316,7 @@ pub struct SolveStats {
 
 /// A standalone impulse problem (N, r and the contacts), as assembled by the last step of a
 /// [`crate::World`]: for benchmarks and for studying the solver outside the step.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ImpulseProblem {
     /// Delassus operator N, dense, column-major, 3m x 3m, in 1/kg.
     pub delassus: Vec<f64>,
@@ -324,6 +324,19 @@ pub struct ImpulseProblem {
     pub free_velocity: Vec<f64>,
     /// The contacts (their friction and feature ids are used).
     pub contacts: Vec<Contact>,
+}
+
+/// One contact solve of a step, as a [`crate::World`] that records its solves
+/// ([`crate::World::record_solves`]) saw it: the problem and the warm start it was solved from.
+/// [`ImpulseSolver::solve`] on it gives the step's impulses bit for bit, so that a rollout's
+/// solves can be replayed against another build of the solver on the same problems (a
+/// solver's cost measured without the chaos that moves the rollout itself).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RecordedSolve {
+    /// The problem.
+    pub problem: ImpulseProblem,
+    /// The contact memory the solve was warm started from.
+    pub warm_start: Vec<crate::state::ContactMemory>,
 }
 
 /// The step's impulse solve on its own: fast path, else the lagged-cone clarabel QPs.
