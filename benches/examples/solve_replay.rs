@@ -1,0 +1,94 @@
+//! Every contact solve of a preset's rollout, recorded once and replayed through the standalone
+//! solver: a solver change measured on the same problems, without the chaos that moves the
+//! rollout (and so the problems) when the answers move within the solver's tolerance.
+//!
+//!     cargo run --release -p polyroll-benches --example solve_replay -- \
+//!         record icosahedron-rolling 1/60 30 solves.json
+//!     cargo run --release -p polyroll-benches --example solve_replay -- replay solves.json
+//!
+//! `replay` prints the solves, the share each path finished, the Newton steps and fast-path
+//! attempts, and the time a solve; under valgrind's callgrind, the instructions of
+//! `ImpulseSolver::solve` divided by the solves are the figure to compare between builds.
+
+use polyroll_benches::preset_world;
+use polyroll_engine::{ContactParams, ImpulseSolver, RecordedSolve, SolvePath};
+use std::time::Instant;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.iter().map(String::as_str).collect::<Vec<_>>()[..] {
+        ["record", preset, dt, duration, file] => record(preset, dt, duration, file),
+        ["replay", file] => replay(file),
+        _ => Err("usage: solve_replay record PRESET DT DURATION FILE | replay FILE".into()),
+    }
+}
+
+/// A step as "1/60" or "0.001", in s.
+fn seconds(text: &str) -> Result<f64, Box<dyn std::error::Error>> {
+    let value = match text.split_once('/') {
+        Some((a, b)) => a.parse::<f64>()? / b.parse::<f64>()?,
+        None => text.parse()?,
+    };
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(format!("{text}: a step or duration must be a positive number of seconds").into())
+    }
+}
+
+fn record(
+    preset: &str,
+    dt: &str,
+    duration: &str,
+    file: &str,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let (dt, duration) = (seconds(dt)?, seconds(duration)?);
+    // A preset that does not exist is an error naming the presets, not the helper's panic.
+    polyroll_model::presets::preset(preset, &[])?;
+    let mut world = preset_world(preset, dt, 0.0);
+    world.record_solves(true);
+    world.run(dt, (duration / dt).round() as usize)?;
+    let solves = world.take_recorded_solves();
+    std::fs::write(file, serde_json::to_string(&solves)?).map_err(|e| format!("{file}: {e}"))?;
+    println!(
+        "{preset} h = {dt} s, {duration} s: {} solves recorded to {file}",
+        solves.len()
+    );
+    Ok(())
+}
+
+fn replay(file: &str) -> Result<(), Box<dyn std::error::Error>> {
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{file}: {e}"))?;
+    let solves: Vec<RecordedSolve> =
+        serde_json::from_str(&text).map_err(|e| format!("{file}: not recorded solves: {e}"))?;
+    let params = ContactParams::default();
+    let mut solver = ImpulseSolver::new();
+    let mut paths = [0usize; 4];
+    let (mut newton, mut attempts) = (0u64, 0u64);
+    let clock = Instant::now();
+    for s in &solves {
+        let stats = solver.solve(&s.problem, &params, &s.warm_start)?;
+        let path = match stats.path {
+            SolvePath::NoContact | SolvePath::FastPath => 0,
+            SolvePath::Newton => 1,
+            SolvePath::Primal => 2,
+            SolvePath::Clarabel => 3,
+        };
+        paths[path] += 1;
+        newton += u64::from(stats.newton_iterations);
+        attempts += u64::from(stats.fast_path_attempts);
+    }
+    let n = solves.len().max(1) as f64;
+    let share = |k: usize| 100.0 * paths[k] as f64 / n;
+    println!(
+        "{} solves: fast path {:.1} %, Newton {:.1} %, primal {:.1} %, clarabel {:.1} %; \
+         {newton} Newton steps, {attempts} fast-path attempts; {:.2} us a solve",
+        solves.len(),
+        share(0),
+        share(1),
+        share(2),
+        share(3),
+        1e6 * clock.elapsed().as_secs_f64() / n
+    );
+    Ok(())
+}
