@@ -23,16 +23,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 }
 
-/// A step as "1/60" or "0.001", in s.
+/// A step or duration as "1/60" or "0.001", in s (the CLI's reading of a number).
 fn seconds(text: &str) -> Result<f64, Box<dyn std::error::Error>> {
-    let value = match text.split_once('/') {
-        Some((a, b)) => a.parse::<f64>()? / b.parse::<f64>()?,
-        None => text.parse()?,
-    };
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(format!("{text}: a step or duration must be a positive number of seconds").into())
+    match polyroll_model::config::parse_number(text) {
+        Some(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("{text}: a step or duration must be a positive number of seconds").into()),
     }
 }
 

@@ -702,19 +702,16 @@ impl World {
 
     /// Solve: (N, r, warm start) => lambda, counted in the step statistics.
     fn solve(&mut self) -> Result<(), StepError> {
-        let ws = &mut self.workspace;
-        if let Some(recorded) = &mut self.recorded {
-            if !ws.contacts.is_empty() {
-                recorded.push(contact::RecordedSolve {
-                    problem: contact::ImpulseProblem {
-                        delassus: ws.n_mat.clone(),
-                        free_velocity: ws.r.clone(),
-                        contacts: ws.contacts.clone(),
-                    },
-                    warm_start: self.state.contacts.clone(),
-                });
+        if self.recorded.is_some() && !self.workspace.contacts.is_empty() {
+            let solve = contact::RecordedSolve {
+                problem: self.impulse_problem(),
+                warm_start: self.state.contacts.clone(),
+            };
+            if let Some(recorded) = &mut self.recorded {
+                recorded.push(solve);
             }
         }
+        let ws = &mut self.workspace;
         let solve = contact::solve::solve(
             &ws.n_mat,
             &ws.r,
