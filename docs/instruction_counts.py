@@ -4,7 +4,7 @@ engine's cost that does not move with the machine's load or clock (steps/s on th
 30 % from run to run and by 3x between sessions; the instruction count of a rollout is the
 same on every run).
 
-Runs `stage_profile PRESET DT 30` under `valgrind --tool=callgrind` with each given build of
+Runs `stage_profile PRESET DT 30 untimed` (the stage clock off, as in a rollout) under `valgrind --tool=callgrind` with each given build of
 the example, for every preset at 1 ms and 1/60 s, and prints the markdown rows: instructions
 per step in `World::step` and in its contact solves, and the sub-steps and solves per step.
 
@@ -43,7 +43,7 @@ def measure(binary, preset, dt):
         out = os.path.join(tmp, "callgrind.out")
         printed = subprocess.run(
             ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", binary, preset,
-             dt, "30"], capture_output=True, text=True, check=True).stdout
+             dt, "30", "untimed"], capture_output=True, text=True, check=True).stdout
         steps = int(re.search(r"(\d+) steps:", printed).group(1))
         sub = re.search(r"substeps ([\d.]+), solves ([\d.]+)", printed)
         return {

@@ -81,7 +81,7 @@ pub struct StepStats {
     /// Kinetic energy just before and just after the last localised impact of the step, J
     /// (zero without one): for a body turning about an edge, w+/w- = sqrt(after / before).
     pub impact_kinetic: [f64; 2],
-    /// Stage timers.
+    /// Stage timers: zero unless the world times its stages ([`World::set_stage_timing`]).
     pub times: StageTimes,
 }
 
@@ -202,6 +202,8 @@ pub struct World {
     step_length: f64,
     /// Whether every solve's answer is audited against the KKT conditions.
     audit: bool,
+    /// Whether the step times its stages ([`StepStats::times`]).
+    timing: bool,
     /// Every solve's problem and warm start, when the world records them.
     recorded: Option<Vec<contact::RecordedSolve>>,
 }
@@ -209,12 +211,32 @@ pub struct World {
 /// Contact counts whose clarabel solvers a world builds up front.
 const PREPARED_CONTACTS: usize = 8;
 
-#[inline]
-fn elapsed_ns(t: &mut Instant) -> u64 {
-    let now = Instant::now();
-    let ns = (now - *t).as_nanos() as u64;
-    *t = now;
-    ns
+/// The stage timer: the wall clock when the world times its stages, else nothing. Reading
+/// the clock costs about 45 ns on this kind of VM, some 15 reads a step, which at the 4 us a
+/// step the engine aims for would be a sixth of it: so only [`World::set_stage_timing`] turns
+/// it on.
+#[derive(Clone, Copy)]
+struct Clock(Option<Instant>);
+
+impl Clock {
+    #[inline]
+    fn start(on: bool) -> Self {
+        Self(on.then(Instant::now))
+    }
+
+    /// ns since the last lap (0 when not timing).
+    #[inline]
+    fn lap(&mut self) -> u64 {
+        match &mut self.0 {
+            Some(t) => {
+                let now = Instant::now();
+                let ns = (now - *t).as_nanos() as u64;
+                *t = now;
+                ns
+            }
+            None => 0,
+        }
+    }
 }
 
 /// The earliest feature that closed inside a sub-step: its gap (m) and normal speed (m/s)
@@ -291,6 +313,7 @@ impl World {
             excluding: false,
             step_length: 0.0,
             audit: false,
+            timing: false,
             recorded: None,
         })
     }
@@ -374,11 +397,11 @@ impl World {
         if !(h.is_finite() && h > 0.0) {
             return Err(StepError::BadTimeStep(h));
         }
-        let mut clock = Instant::now();
+        let mut clock = Clock::start(self.timing);
         self.stats = StepStats::default();
         self.step_impulse = 0.0;
         self.check_state()?;
-        self.stats.times.check_ns = elapsed_ns(&mut clock);
+        self.stats.times.check_ns = clock.lap();
         self.workspace.step_start.clone_from(&self.state);
         self.step_length = h;
         let (t0, step) = (self.state.time, self.state.step);
@@ -399,6 +422,12 @@ impl World {
     /// [`StepStats::max_kkt_residual`]. Off by default (it costs a Delassus product a solve).
     pub fn set_kkt_audit(&mut self, on: bool) {
         self.audit = on;
+    }
+
+    /// Times every step's stages from now on ([`StepStats::times`]; all zero while off, the
+    /// default: reading the clock would cost the step a few per cent).
+    pub fn set_stage_timing(&mut self, on: bool) {
+        self.timing = on;
     }
 
     /// Records every contact solve from now on (`on`), or stops and forgets them. Recording
@@ -440,14 +469,14 @@ impl World {
             let Some(closing) = self.midpoint_substep(s, probe)? else {
                 return Ok(());
             };
-            let mut clock = Instant::now();
+            let mut clock = Clock::start(self.timing);
             let closes = self.localize(closing, s)?;
             if closes {
                 self.impact()?;
                 impacts += 1;
                 self.stats.impacts += 1;
             }
-            self.stats.times.impacts_ns += elapsed_ns(&mut clock);
+            self.stats.times.impacts_ns += clock.lap();
             if !closes {
                 return Ok(());
             }
@@ -461,18 +490,18 @@ impl World {
     /// result (the contact memory that the solve would write is part of the state restored),
     /// and saves the solve of a sub-step that is redone anyway.
     fn midpoint_substep(&mut self, s: f64, probe: bool) -> Result<Option<Closing>, StepError> {
-        let mut clock = Instant::now();
+        let mut clock = Clock::start(self.timing);
         let t0 = self.state.time;
         self.stats.substeps += 1;
         self.pivots_from_memory();
         self.drift(0.5 * s, t0 + 0.5 * s);
-        self.stats.times.integrate_ns += elapsed_ns(&mut clock);
+        self.stats.times.integrate_ns += clock.lap();
         self.forces(s, t0 + 0.5 * s, false)?;
-        self.stats.times.forces_ns += elapsed_ns(&mut clock);
+        self.stats.times.forces_ns += clock.lap();
         self.detect_contacts(s);
-        self.stats.times.contacts_ns += elapsed_ns(&mut clock);
+        self.stats.times.contacts_ns += clock.lap();
         self.assemble(0.5 * s);
-        self.stats.times.assemble_ns += elapsed_ns(&mut clock);
+        self.stats.times.assemble_ns += clock.lap();
         if probe {
             if let Some(closing) = self.closing_features(s) {
                 self.restart_substep();
@@ -480,31 +509,31 @@ impl World {
             }
         }
         self.solve()?;
-        self.stats.times.solve_ns += elapsed_ns(&mut clock);
+        self.stats.times.solve_ns += clock.lap();
         self.kick(s);
         self.pivots_from_solve();
         self.drift(0.5 * s, t0 + s);
         self.state.time = t0 + s;
         self.remember_impulses();
         self.check_after()?;
-        self.stats.times.integrate_ns += elapsed_ns(&mut clock);
+        self.stats.times.integrate_ns += clock.lap();
         Ok(None)
     }
 
     /// The first-order velocity-level step: forces at the start, the impulse at the start
     /// configuration, x+ = x + h v+, q+ = exp(h w+ / 2) q.
     fn euler_substep(&mut self, h: f64) -> Result<(), StepError> {
-        let mut clock = Instant::now();
+        let mut clock = Clock::start(self.timing);
         let t0 = self.state.time;
         self.stats.substeps += 1;
         self.forces(h, t0, true)?;
-        self.stats.times.forces_ns += elapsed_ns(&mut clock);
+        self.stats.times.forces_ns += clock.lap();
         self.detect_contacts(h);
-        self.stats.times.contacts_ns += elapsed_ns(&mut clock);
+        self.stats.times.contacts_ns += clock.lap();
         self.assemble(h);
-        self.stats.times.assemble_ns += elapsed_ns(&mut clock);
+        self.stats.times.assemble_ns += clock.lap();
         self.solve()?;
-        self.stats.times.solve_ns += elapsed_ns(&mut clock);
+        self.stats.times.solve_ns += clock.lap();
         self.kick(h);
         let model = &*self.model;
         for (b, s) in model.bodies.iter().zip(self.state.bodies.iter_mut()) {
@@ -522,7 +551,7 @@ impl World {
         self.state.time = t0 + h;
         self.remember_impulses();
         self.check_after()?;
-        self.stats.times.integrate_ns += elapsed_ns(&mut clock);
+        self.stats.times.integrate_ns += clock.lap();
         Ok(())
     }
 

@@ -2,7 +2,7 @@
 //! solve, integration, impact localisation) and the model's per-step metrics, for a preset at a
 //! step size, on one core:
 //!
-//!     cargo run --release -p polyroll-model --example stage_profile -- PRESET [DT] [DURATION]
+//!     cargo run --release -p polyroll-model --example stage_profile -- PRESET [DT] [DURATION] [untimed]
 use polyroll_engine::World;
 use polyroll_model::metrics::Metrics;
 use polyroll_model::{Robot, presets};
@@ -23,6 +23,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let config = presets::preset(name, &[])?;
     let robot = Robot::build(&config)?;
     let mut world = World::new(robot.model.clone(), robot.state.clone())?;
+    // `untimed` leaves the stage clock off, as in a rollout (for instruction counts).
+    world.set_stage_timing(args.get(4).map(String::as_str) != Some("untimed"));
     let mut metrics = Metrics::new(&robot, world.state());
     let steps = (duration / dt).round() as u64;
     let (mut step_ns, mut metrics_ns) = (0u64, 0u64);
