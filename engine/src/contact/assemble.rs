@@ -71,14 +71,18 @@ pub(crate) fn assemble(
         r.push(c.tangents[1].dot(va - vb));
         rows.push(row);
     }
-    n_mat.clear();
+    // Every entry is written below (the upper blocks and their mirror images), so the
+    // buffer is only sized, not cleared.
     n_mat.resize(dim * dim, 0.0);
+    let n = &mut n_mat[..];
     for (j, (cj, rj)) in contacts.iter().zip(rows.iter()).enumerate() {
         let dj = [cj.normal, cj.tangents[0], cj.tangents[1]];
         for (i, (ci, ri)) in contacts.iter().zip(rows.iter()).enumerate().take(j + 1) {
-            let di = [ci.normal, ci.tangents[0], ci.tangents[1]];
-            // For each pair of sides sharing a body: (sign_i, sign_j, ang_i, ang_w_j, 1/m).
-            let sides = [
+            // The pairs of sides that share a body: (sign_i sign_j, ang_i, ang_w_j, 1/m), in
+            // the order a-a, a-b, b-a, b-b. A static body (the ground), whose 1/m (0 exactly
+            // only for a body that does not move) and I^-1 are 0, adds nothing and is left
+            // out; a pair of contacts on no common moving body has a zero block.
+            let candidates = [
                 (
                     ci.body_a,
                     cj.body_a,
@@ -112,19 +116,43 @@ pub(crate) fn assemble(
                     ri.inv_mass_b,
                 ),
             ];
-            for ka in 0..3 {
-                for kb in 0..3 {
-                    let mut v = 0.0;
-                    for (bi, bj, sign, ang_i, ang_w_j, im) in sides {
-                        // A body both rows act on; not a static one (the ground), whose 1/m
-                        // (0 exactly only for a body that does not move) and I^-1 are 0.
-                        if bi == bj && im != 0.0 {
+            let mut sides = [(0.0, &ri.ang_a, &rj.ang_w_a, 0.0); 4];
+            let mut shared = 0;
+            for (bi, bj, sign, ang_i, ang_w_j, im) in candidates {
+                if bi == bj && im != 0.0 {
+                    sides[shared] = (sign, ang_i, ang_w_j, im);
+                    shared += 1;
+                }
+            }
+            // block[ka][kb] = N at (row 3 i + ka, column 3 j + kb).
+            let mut block = [[0.0; 3]; 3];
+            let di = [ci.normal, ci.tangents[0], ci.tangents[1]];
+            if shared == 1 {
+                // One moving body in common (the frame on the ground): straight-line code,
+                // the same sum 0 + term as the loop below.
+                let (sign, ang_i, ang_w_j, im) = sides[0];
+                for (ka, out) in block.iter_mut().enumerate() {
+                    for (kb, entry) in out.iter_mut().enumerate() {
+                        *entry =
+                            0.0 + (sign * im * di[ka].dot(dj[kb]) + ang_i[ka].dot(ang_w_j[kb]));
+                    }
+                }
+            } else if shared > 1 {
+                for (ka, out) in block.iter_mut().enumerate() {
+                    for (kb, entry) in out.iter_mut().enumerate() {
+                        let mut v = 0.0;
+                        for &(sign, ang_i, ang_w_j, im) in &sides[..shared] {
                             v += sign * im * di[ka].dot(dj[kb]) + ang_i[ka].dot(ang_w_j[kb]);
                         }
+                        *entry = v;
                     }
-                    let (row, col) = (3 * i + ka, 3 * j + kb);
-                    n_mat[col * dim + row] = v;
-                    n_mat[row * dim + col] = v;
+                }
+            }
+            for (ka, out) in block.iter().enumerate() {
+                let (row, col) = (3 * i + ka, 3 * j);
+                n[row * dim + col..row * dim + col + 3].copy_from_slice(out);
+                for (kb, &v) in out.iter().enumerate() {
+                    n[(col + kb) * dim + row] = v;
                 }
             }
         }
