@@ -333,12 +333,22 @@ impl ModelBuilder {
                 reason: "a body cannot touch itself".into(),
             });
         }
+        let reach = match &self.model.bodies[a.0].shape {
+            Some(crate::shape::Shape::Polyhedron(poly)) => poly
+                .vertices()
+                .iter()
+                .map(|v| v.length())
+                .fold(0.0, f64::max),
+            Some(crate::shape::Shape::Sphere { radius }) => *radius,
+            _ => 0.0,
+        };
         self.model.pairs.push(CollisionPair {
             a: a.0,
             b: b.0,
             kind,
             friction,
             restitution,
+            reach,
         });
         Ok(())
     }

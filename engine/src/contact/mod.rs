@@ -66,6 +66,10 @@ pub struct CollisionPair {
     pub friction: f64,
     /// Newton restitution coefficient e in [0, 1]; 0 = plastic impact.
     pub restitution: f64,
+    /// The largest distance from body a's origin to a feature point it has in this pair, m
+    /// (a polyhedron's farthest vertex, a sphere's radius): bounds the speed of those points
+    /// for the detection's screening.
+    pub reach: f64,
 }
 
 /// Tuning of contact detection and the impulse solve. Defaults suit metre-and-kilogram scenes.
