@@ -44,7 +44,12 @@ impl Ellipse {
         let z = self.r1 * c * sp + self.r2 * s * cp;
         let vx = self.omega * (-self.r1 * s * cp - self.r2 * c * sp);
         let vz = self.omega * (-self.r1 * s * sp + self.r2 * c * cp);
-        let (ch, sh) = (self.heading.cos(), self.heading.sin());
+        // No heading (most drives): cos 0 = 1 and sin 0 = 0 exactly, without the libm call.
+        let (ch, sh) = if self.heading == 0.0 {
+            (1.0, 0.0)
+        } else {
+            (self.heading.cos(), self.heading.sin())
+        };
         (
             DVec3::new(x * ch, x * sh, z),
             DVec3::new(vx * ch, vx * sh, vz),
