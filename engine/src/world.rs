@@ -247,6 +247,23 @@ struct Closing {
     speed_start: Option<f64>,
     /// Its gap at the sub-step's end in free flight from the midpoint, m: an estimate.
     gap_end: f64,
+    /// Whether the state is already at the sub-step's end, taken without the closing
+    /// features (the localisation's first trial done).
+    end_done: bool,
+}
+
+impl Closing {
+    /// Whether the localisation first takes the whole sub-step of `s` seconds (without the
+    /// closing features): when the estimate g(s) does not close by the tolerance `tol`, or
+    /// when the feature would not close at its present speed. Then only the free acceleration
+    /// closes it, which the other contacts may carry (a frame pivoting on its edge toward its
+    /// next face), and it often does not close in this sub-step.
+    fn checks_end(&self, s: f64, tol: f64) -> bool {
+        self.gap_end > -tol
+            || self
+                .speed_start
+                .is_none_or(|v0| self.gap_start + v0 * s > 0.0)
+    }
 }
 
 impl World {
@@ -488,7 +505,11 @@ impl World {
     /// cannot change them) is abandoned there: the state goes back to the sub-step's start and
     /// the closing is returned, to be localised. Abandoning it before the solve changes no
     /// result (the contact memory that the solve would write is part of the state restored),
-    /// and saves the solve of a sub-step that is redone anyway.
+    /// and saves the solve of a sub-step that is redone anyway. When the localisation would
+    /// first take the whole sub-step without the closing features ([`Closing::checks_end`]),
+    /// the sub-step is finished that way instead and returned with the closing
+    /// (`end_done`): the same state as that first trial, without its drift, forces and
+    /// detection.
     fn midpoint_substep(&mut self, s: f64, probe: bool) -> Result<Option<Closing>, StepError> {
         let mut clock = Clock::start(self.timing);
         let t0 = self.state.time;
@@ -502,10 +523,27 @@ impl World {
         self.stats.times.contacts_ns += clock.lap();
         self.assemble(0.5 * s);
         self.stats.times.assemble_ns += clock.lap();
+        let mut found = None;
         if probe {
             if let Some(closing) = self.closing_features(s) {
-                self.restart_substep();
-                return Ok(Some(closing));
+                if !closing.checks_end(s, self.model.stepping.gap_tolerance) {
+                    self.restart_substep();
+                    return Ok(Some(closing));
+                }
+                // The localisation's first trial would be this very sub-step without the
+                // closing features: the same drift, forces and detection from the same start,
+                // so they are kept, the features dropped from the contacts (in order, as the
+                // trial's detection drops them) and the rest assembled again.
+                let closing_set = &self.workspace.closing;
+                self.workspace
+                    .contacts
+                    .retain(|c| !closing_set.contains(&c.feature));
+                self.assemble(0.5 * s);
+                self.stats.times.assemble_ns += clock.lap();
+                found = Some(Closing {
+                    end_done: true,
+                    ..closing
+                });
             }
         }
         self.solve()?;
@@ -517,7 +555,7 @@ impl World {
         self.remember_impulses();
         self.check_after()?;
         self.stats.times.integrate_ns += clock.lap();
-        Ok(None)
+        Ok(found)
     }
 
     /// The first-order velocity-level step: forces at the start, the impulse at the start
@@ -988,6 +1026,7 @@ impl World {
             gap_start,
             gap_end,
             speed_start,
+            end_done: false,
         })
     }
 
@@ -1011,12 +1050,9 @@ impl World {
             let (mut t_lo, mut g_lo) = (0.0, closing.gap_start);
             let (mut t_hi, mut g_hi) = (s, closing.gap_end);
             let mut end_known = false;
-            // g(s) is computed first when the estimate does not close by a tolerance, or when
-            // the feature would not close at its present speed: then only the free
-            // acceleration closes it, which the other contacts may carry (a frame pivoting on
-            // its edge toward its next face), and it often does not close in this sub-step.
-            let mut check_end =
-                g_hi > -tol || closing.speed_start.is_none_or(|v0| g_lo + v0 * s > 0.0);
+            // g(s) first ([`Closing::checks_end`]); `midpoint_substep` may have computed it.
+            let mut check_end = closing.checks_end(s, tol);
+            let mut end_done = closing.end_done;
             let mut guess = (!check_end)
                 .then(|| first_guess(g_lo, closing.speed_start, g_hi, s))
                 .flatten();
@@ -1030,8 +1066,10 @@ impl World {
                         .unwrap_or_else(|| (t_lo * g_hi - t_hi * g_lo) / (g_hi - g_lo));
                     t.clamp(t_lo + 1e-4 * (t_hi - t_lo), t_hi - 1e-4 * (t_hi - t_lo))
                 };
-                self.restart_substep();
-                self.midpoint_substep(t, false)?;
+                if !std::mem::take(&mut end_done) {
+                    self.restart_substep();
+                    self.midpoint_substep(t, false)?;
+                }
                 let (g, speed) = self.closing_gap();
                 if check_end {
                     (check_end, end_known) = (false, true);
