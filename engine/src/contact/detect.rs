@@ -8,11 +8,12 @@
 //!
 //! Screening. Most features of a pair are far from touching (the top vertices of a frame on
 //! the ground, the faces far from its sprung mass). A feature is only computed exactly when a
-//! cheap estimate of its gap, taken in body a's frame (one rotation for the pair instead of one
-//! a feature), is below the pair's reach margin + 2 h v_max, v_max a bound on the speed of any
-//! of its points (|v| + |w| r over both bodies). The estimate differs from the exact gap by
+//! cheap estimate of its gap, taken in the frame of the body that turns it (one rotation for
+//! the pair instead of one a feature), is below margin + 2 h v_max, v_max a bound on the speed
+//! of any of the pair's points (|v| + |w| r over both bodies, r up to
+//! [`CollisionPair::reach`] from body a's origin). The estimate differs from the exact gap by
 //! rounding only, which [`screen_slack`] bounds with a margin of many orders, so the screening
-//! changes no contact: the exact test below decides every feature it lets through.
+//! changes no contact: the exact test decides every feature it lets through.
 
 use super::{CollisionPair, Contact, PairKind};
 use crate::body::Body;
