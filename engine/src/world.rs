@@ -173,6 +173,12 @@ pub struct Workspace {
 }
 
 impl Workspace {
+    /// Leaves the closing features (`closing`) out of the contacts, keeping the others' order.
+    fn drop_closing_contacts(&mut self) {
+        let closing = &self.closing;
+        self.contacts.retain(|c| !closing.contains(&c.feature));
+    }
+
     fn clear_pivots(&mut self) {
         self.pivot_sum.iter_mut().for_each(|p| *p = DVec3::ZERO);
         self.pivot_weight.iter_mut().for_each(|w| *w = 0.0);
@@ -534,10 +540,7 @@ impl World {
                 // closing features: the same drift, forces and detection from the same start,
                 // so they are kept, the features dropped from the contacts (in order, as the
                 // trial's detection drops them) and the rest assembled again.
-                let closing_set = &self.workspace.closing;
-                self.workspace
-                    .contacts
-                    .retain(|c| !closing_set.contains(&c.feature));
+                self.workspace.drop_closing_contacts();
                 self.assemble(0.5 * s);
                 self.stats.times.assemble_ns += clock.lap();
                 found = Some(Closing {
@@ -740,8 +743,7 @@ impl World {
             &mut ws.contacts,
         );
         if self.excluding {
-            let closing = &ws.closing;
-            ws.contacts.retain(|c| !closing.contains(&c.feature));
+            ws.drop_closing_contacts();
         }
     }
 
