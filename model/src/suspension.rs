@@ -154,12 +154,15 @@ pub struct FaceReference {
     pub rotations: Vec<DQuat>,
     /// The ground's outward unit normal, world.
     pub ground_normal: DVec3,
-    /// Vertex loops of the faces, frame coordinates (for the heading reference).
+    /// Vertex loops of the faces, frame coordinates (the heading reference's edges).
     pub loops: Vec<Vec<DVec3>>,
     /// Heading reference instead of face reference.
     pub heading: bool,
     /// The open-loop face sequence instead of a sensed face (`drive.reference = "sequence"`).
     pub sequence: Option<FaceSequence>,
+    /// For each face, the midpoint of each edge (i, i + 1) of its loop less the loop's
+    /// centroid, frame coordinates, m: the heading reference's candidates, computed once.
+    edge_midpoints: Vec<Vec<DVec3>>,
 }
 
 impl FaceReference {
@@ -177,6 +180,15 @@ impl FaceReference {
             .iter()
             .map(|n| DQuat::from_rotation_arc(n0, *n))
             .collect();
+        let edge_midpoints = loops
+            .iter()
+            .map(|pts| {
+                let centre = pts.iter().sum::<DVec3>() / pts.len() as f64;
+                (0..pts.len())
+                    .map(|i| (pts[i] + pts[(i + 1) % pts.len()]) * 0.5 - centre)
+                    .collect()
+            })
+            .collect();
         Self {
             normals,
             rotations,
@@ -184,6 +196,7 @@ impl FaceReference {
             loops,
             heading,
             sequence: None,
+            edge_midpoints,
         }
     }
 }
@@ -419,15 +432,12 @@ impl Drive {
             Some(r) if r.heading => {
                 let n = r.ground_normal;
                 let k = self.bottom_face(f.orientation);
-                let pts = &r.loops[k];
-                let centre = pts.iter().sum::<DVec3>() / pts.len() as f64;
                 let forward = (DVec3::Y.cross(n)).normalize_or_zero();
                 let lateral = n.cross(forward);
                 let offside = f.position.dot(lateral);
                 let mut best = (f64::NEG_INFINITY, forward);
-                for (i, a) in pts.iter().enumerate() {
-                    let b = pts[(i + 1) % pts.len()];
-                    let mid = f.orientation * ((*a + b) * 0.5 - centre);
+                for local in &r.edge_midpoints[k] {
+                    let mid = f.orientation * *local;
                     let d = (mid - n * mid.dot(n)).normalize_or_zero();
                     let score = d.dot(forward) - 2.0 * offside * d.dot(lateral);
                     if score > best.0 {

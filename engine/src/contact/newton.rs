@@ -61,6 +61,17 @@ impl NewtonScratch {
     }
 }
 
+/// The piece of a contact's tangential residual F_t that holds at the iterate.
+#[derive(Clone, Copy)]
+enum Tangent {
+    /// Inside the cone: F_t = rho w_t.
+    Stick,
+    /// At the cone's edge: F_t = lambda_t - b z / |z|, with u = z / |z| and q = b / |z|.
+    Slide { u1: f64, u2: f64, q: f64 },
+    /// No friction bound (b = 0): F_t = lambda_t.
+    Free,
+}
+
 /// Outcome of the Newton iteration.
 pub(crate) struct NewtonResult {
     /// The residual met the tolerance.
@@ -219,7 +230,10 @@ pub(crate) fn solve(
             }
         }
         let da = s.active.len();
-        // Generalised Jacobian G (column-major, da x da) and the right-hand side -F.
+        // Generalised Jacobian G (column-major, da x da) and the right-hand side -F. Each
+        // contact's mode (its piece of F) is decided once; column u of its three rows then
+        // needs W's entries (k.., j), contiguous in N's column j = active[u], with R's
+        // diagonal eps N_kk added where j is the row itself (`super::regularised`'s sums).
         s.lu.reset(da);
         for ek in (0..da).step_by(3) {
             let k = s.active[ek];
@@ -227,45 +241,48 @@ pub(crate) fn solve(
             let rho = s.rho[i];
             let mu = c.friction;
             let a = lambda[k] - rho * s.w[k];
-            // Normal row: rho W_n. if a > 0, else the identity row.
-            for (u, &j) in s.active.iter().enumerate() {
-                s.lu.a[u * da + ek] = if a > 0.0 {
-                    rho * entry(k, j)
-                } else if j == k {
-                    1.0
-                } else {
-                    0.0
-                };
-            }
             let (z1, z2) = (
                 lambda[k + 1] - rho * s.w[k + 1],
                 lambda[k + 2] - rho * s.w[k + 2],
             );
             let b = mu * a.max(0.0);
             let zn = crate::math::planar_norm(z1, z2);
+            let tangent = if zn <= b && b > 0.0 {
+                // Stick: F_t = rho w_t.
+                Tangent::Stick
+            } else if b > 0.0 {
+                // Slide: F_t = lambda_t - b z/|z|.
+                Tangent::Slide {
+                    u1: z1 / zn,
+                    u2: z2 / zn,
+                    q: b / zn,
+                }
+            } else {
+                // No friction bound: F_t = lambda_t.
+                Tangent::Free
+            };
+            let reg = [0, 1, 2].map(|r| eps * n_mat[(k + r) * dim + k + r]);
             for (u, &j) in s.active.iter().enumerate() {
-                let e = |row: usize| if j == row { 1.0 } else { 0.0 };
-                let (g1, g2) = if zn <= b && b > 0.0 {
-                    // Stick: F_t = rho w_t.
-                    (rho * entry(k + 1, j), rho * entry(k + 2, j))
-                } else if b > 0.0 {
-                    // Slide: F_t = lambda_t - b z/|z|.
-                    let (u1, u2) = (z1 / zn, z2 / zn);
-                    let dz1 = e(k + 1) - rho * entry(k + 1, j);
-                    let dz2 = e(k + 2) - rho * entry(k + 2, j);
-                    let db = mu * (e(k) - rho * entry(k, j));
-                    let proj = u1 * dz1 + u2 * dz2;
-                    let q = b / zn;
-                    (
-                        e(k + 1) - u1 * db - q * (dz1 - u1 * proj),
-                        e(k + 2) - u2 * db - q * (dz2 - u2 * proj),
-                    )
-                } else {
-                    // No friction bound: F_t = lambda_t.
-                    (e(k + 1), e(k + 2))
+                let col = &n_mat[j * dim + k..j * dim + k + 3];
+                let w = [0, 1, 2].map(|r| col[r] + if j == k + r { reg[r] } else { 0.0 });
+                let e = [0, 1, 2].map(|r| if j == k + r { 1.0 } else { 0.0 });
+                let out = &mut s.lu.a[u * da + ek..u * da + ek + 3];
+                // Normal row: rho W_n. if a > 0, else the identity row.
+                out[0] = if a > 0.0 { rho * w[0] } else { e[0] };
+                (out[1], out[2]) = match tangent {
+                    Tangent::Stick => (rho * w[1], rho * w[2]),
+                    Tangent::Slide { u1, u2, q } => {
+                        let dz1 = e[1] - rho * w[1];
+                        let dz2 = e[2] - rho * w[2];
+                        let db = mu * (e[0] - rho * w[0]);
+                        let proj = u1 * dz1 + u2 * dz2;
+                        (
+                            e[1] - u1 * db - q * (dz1 - u1 * proj),
+                            e[2] - u2 * db - q * (dz2 - u2 * proj),
+                        )
+                    }
+                    Tangent::Free => (e[1], e[2]),
                 };
-                s.lu.a[u * da + ek + 1] = g1;
-                s.lu.a[u * da + ek + 2] = g2;
             }
         }
         s.lu.rhs.extend(s.active.iter().map(|&k| -s.f[k]));
