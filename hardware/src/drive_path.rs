@@ -20,7 +20,7 @@ use glam::DVec3;
 use polyroll_model::Robot;
 use polyroll_model::drive::Ellipse;
 use polyroll_model::face_sequence::FaceSequence;
-use polyroll_model::suspension::{Suspension, string_trim};
+use polyroll_model::suspension::{Suspension, Trim};
 
 use crate::kinematics::StringGeometry;
 
@@ -33,9 +33,9 @@ pub struct DrivePath {
     ellipse: Ellipse,
     /// The open-loop face sequence, if the drive turns through one.
     sequence: Option<FaceSequence>,
-    /// Per-servo trims (a_i m, phi_i rad) of the strings' lengths, one per string or none
+    /// Per-servo trims of the strings' lengths, one per string or none
     /// (`mass.strings.trims`).
-    trims: Vec<(f64, f64)>,
+    trims: Vec<Trim>,
 }
 
 impl DrivePath {
@@ -101,8 +101,9 @@ impl DrivePath {
     /// trim a_i cos(w t + theta0 + phi_i) if the design has trims.
     pub fn string_distances_m(&self, geometry: &StringGeometry, t: f64, out: &mut [f64]) {
         geometry.lengths_m(self.mass_centre_m(t), out);
-        for (d, &trim) in out.iter_mut().zip(&self.trims) {
-            *d += string_trim(&self.ellipse, trim, t).0;
+        let phase = self.ellipse.phase(t);
+        for (d, trim) in out.iter_mut().zip(&self.trims) {
+            *d += trim.at(phase, self.ellipse.omega).0;
         }
     }
 

@@ -279,7 +279,7 @@ pub struct StringsConfig {
     pub pretension: f64,
     /// Per-servo trims of the strings' lengths, `[amplitude a_i (m), phase phi_i (rad)]` for
     /// string i: once the drive runs, L_i gains a_i cos(w t + theta0 + phi_i), a periodic
-    /// change of that servo's schedule alone (`suspension::string_trim`). Empty (default): none;
+    /// change of that servo's schedule alone (`suspension::Trim`). Empty (default): none;
     /// else at most one per string in string order (missing ones are 0), amplitudes
     /// [-0.05, 0.05] m, phases [-2 pi, 2 pi].
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

@@ -34,11 +34,25 @@ impl Ellipse {
 
     /// q(t) and dq/dt (m, m/s), zero before `start_time`.
     pub fn offset_and_velocity(&self, t: f64) -> (DVec3, DVec3) {
+        let (q, v, _) = self.offset_velocity_and_phase(t);
+        (q, v)
+    }
+
+    /// (cos alpha, sin alpha) of the phase alpha = w t + theta0 at time `t` (s); `None` before
+    /// `start_time`.
+    pub fn phase(&self, t: f64) -> Option<(f64, f64)> {
         if t < self.start_time {
-            return (DVec3::ZERO, DVec3::ZERO);
+            return None;
         }
         let a = self.omega * t + self.theta0;
-        let (c, s) = (a.cos(), a.sin());
+        Some((a.cos(), a.sin()))
+    }
+
+    /// q(t), dq/dt (m, m/s) and the phase's (cos alpha, sin alpha) ([`Ellipse::phase`]).
+    pub fn offset_velocity_and_phase(&self, t: f64) -> (DVec3, DVec3, Option<(f64, f64)>) {
+        let Some((c, s)) = self.phase(t) else {
+            return (DVec3::ZERO, DVec3::ZERO, None);
+        };
         let (cp, sp) = (self.phi.cos(), self.phi.sin());
         let x = self.r1 * c * cp - self.r2 * s * sp;
         let z = self.r1 * c * sp + self.r2 * s * cp;
@@ -53,6 +67,7 @@ impl Ellipse {
         (
             DVec3::new(x * ch, x * sh, z),
             DVec3::new(vx * ch, vx * sh, vz),
+            Some((c, s)),
         )
     }
 

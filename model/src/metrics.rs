@@ -228,14 +228,17 @@ impl Metrics {
         self.path += (step - n * step.dot(n)).length();
         self.prev_position = f.position;
         self.max_height = self.max_height.max(f.position.dot(n));
-        // Lowest vertex above the ground (the ground passes through the origin).
-        let gap = robot
-            .geometry
-            .polyhedron()
-            .vertices()
-            .iter()
-            .map(|v| (f.position + f.orientation * *v).dot(n))
-            .fold(f64::INFINITY, f64::min);
+        // Lowest vertex above the ground (the ground passes through the origin): x_f . n +
+        // min_v v . (R^T n), the normal turned into the frame's axes once.
+        let n_local = f.orientation.conjugate() * n;
+        let gap = f.position.dot(n)
+            + robot
+                .geometry
+                .polyhedron()
+                .vertices()
+                .iter()
+                .map(|v| v.dot(n_local))
+                .fold(f64::INFINITY, f64::min);
         if gap > TOUCH_GAP {
             self.airborne_steps += 1;
             self.run_airborne += 1;

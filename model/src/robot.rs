@@ -6,7 +6,7 @@ use crate::drive::Ellipse;
 use crate::error::ModelError;
 use crate::face_sequence::FaceSequence;
 use crate::frame::{FrameGeometry, FrameInertia, FrameShape, report_frame_mass};
-use crate::suspension::{Drive, FaceReference, Suspension};
+use crate::suspension::{Drive, FaceReference, Suspension, Trim};
 use glam::{DQuat, DVec3};
 use polyroll_engine::{
     Body, BodyId, BodyState, Model, ModelBuilder, STANDARD_GRAVITY, Shape, State,
@@ -241,7 +241,7 @@ impl Robot {
                             anchors.len()
                         )));
                     }
-                    let trims = s.trims.iter().map(|t| (t[0], t[1])).collect();
+                    let trims = s.trims.iter().map(|t| Trim::new(t[0], t[1])).collect();
                     Suspension::Strings {
                         anchors,
                         exits,

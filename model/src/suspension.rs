@@ -18,7 +18,7 @@
 
 use crate::drive::Ellipse;
 use crate::face_sequence::FaceSequence;
-use glam::{DQuat, DVec3};
+use glam::{DMat3, DQuat, DVec3};
 use polyroll_engine::{State, Wrench};
 use std::sync::Arc;
 
@@ -107,23 +107,47 @@ pub enum Suspension {
         damping: f64,
         /// Externally supplied string lengths L_i(t); `None` derives them from the drive.
         schedule: Option<StringSchedule>,
-        /// Per-servo trims (a_i m, phi_i rad) added to the drive-derived lengths, one per
-        /// string or none ([`string_trim`]).
-        trims: Vec<(f64, f64)>,
+        /// Per-servo trims added to the drive-derived lengths, one per string or none.
+        trims: Vec<Trim>,
     },
 }
 
-/// The trim of string i's length at time `t` (s) and its rate: (a cos(alpha + phi),
-/// -a w sin(alpha + phi)) in m and m/s, with alpha = w t + theta0 the drive's phase, zero before
-/// the drive starts; (a, phi) = `trim`. A periodic change of one servo's schedule: the same
-/// formula for the model's strings and for the servo schedule (`polyroll-hardware`).
-pub fn string_trim(ellipse: &Ellipse, trim: (f64, f64), t: f64) -> (f64, f64) {
-    if t < ellipse.start_time {
-        return (0.0, 0.0);
+/// One servo's trim of its string's length: a periodic change of that servo's schedule alone,
+/// L_i gains a cos(alpha + phi) with alpha = w t + theta0 the drive's phase (a in m, phi in
+/// rad). The same formula for the model's strings and for the servo schedule
+/// (`polyroll-hardware`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trim {
+    /// Amplitude a, m.
+    pub amplitude: f64,
+    /// Phase phi, rad.
+    pub phase: f64,
+    /// (cos phi, sin phi), computed once.
+    phase_trig: (f64, f64),
+}
+
+impl Trim {
+    /// The trim a cos(alpha + phi).
+    pub fn new(amplitude: f64, phase: f64) -> Self {
+        Self {
+            amplitude,
+            phase,
+            phase_trig: (phase.cos(), phase.sin()),
+        }
     }
-    let (a, phi) = trim;
-    let angle = ellipse.omega * t + ellipse.theta0 + phi;
-    (a * angle.cos(), -a * ellipse.omega * angle.sin())
+
+    /// The trim and its rate, (a cos(alpha + phi), -a w sin(alpha + phi)) in m and m/s, from
+    /// the drive phase's (cos alpha, sin alpha) ([`Ellipse::phase`]; `None` before the drive
+    /// starts: zero). By the angle-addition formulas, so that a suspension of n strings
+    /// evaluates one sine and cosine per force evaluation instead of n + 1.
+    pub fn at(&self, drive_phase: Option<(f64, f64)>, omega: f64) -> (f64, f64) {
+        let Some((ca, sa)) = drive_phase else {
+            return (0.0, 0.0);
+        };
+        let (cp, sp) = self.phase_trig;
+        let (cos, sin) = (ca * cp - sa * sp, sa * cp + ca * sp);
+        (self.amplitude * cos, -self.amplitude * omega * sin)
+    }
 }
 
 /// The suspension acting between `mass` and `frame` bodies, driven by `drive` about `centre`.
@@ -203,8 +227,8 @@ impl FaceReference {
 
 /// A taut string of the strings suspension at one instant.
 struct TautString {
-    /// Its anchor on the frame, world, m.
-    anchor: DVec3,
+    /// Its anchor relative to the frame's centre of mass, world axes, m: the torque's arm.
+    anchor_arm: DVec3,
     /// Unit direction from the mass's exit point to the anchor, world.
     direction: DVec3,
     /// Stretch of its spring, m (> 0).
@@ -267,7 +291,7 @@ impl Drive {
                     max_t = max_t.max(taut.tension);
                     energy += 0.5 * taut.stiffness * taut.stretch * taut.stretch;
                     on_mass += taut.tension * taut.direction;
-                    torque += (taut.anchor - f.position).cross(-taut.tension * taut.direction);
+                    torque += taut.anchor_arm.cross(-taut.tension * taut.direction);
                 });
                 (on_mass, -on_mass, torque, max_t, energy)
             }
@@ -306,7 +330,7 @@ impl Drive {
         };
         let f = &state.bodies[self.frame];
         let m = &state.bodies[self.mass];
-        let (q, dq) = self.ellipse.offset_and_velocity(t);
+        let (q, dq, drive_phase) = self.ellipse.offset_velocity_and_phase(t);
         let damped = *damping > 0.0;
         // The target c(t) the servos set the strings for, frame coordinates: p0 + q(t) in the
         // drive's axes, which for a face or heading reference (a controller with a sensor)
@@ -346,6 +370,9 @@ impl Drive {
             }
             _ => None,
         };
+        // The frame's rotation as a matrix, once: two turns per string at 15 flops each
+        // instead of the quaternion's 30.
+        let turn = DMat3::from_quat(f.orientation);
         for (i, (a, u)) in anchors.iter().zip(exits).enumerate() {
             // Servo-set string length: scheduled, or for the drive path (frame coordinates).
             // (L_i, dL_i/dt): scheduled, or for the drive path (frame coordinates), where
@@ -362,15 +389,16 @@ impl Drive {
                     };
                     let (trim, trim_rate) = trims
                         .get(i)
-                        .map_or((0.0, 0.0), |&tr| string_trim(&self.ellipse, tr, t));
+                        .map_or((0.0, 0.0), |tr| tr.at(drive_phase, self.ellipse.omega));
                     (
                         l - rest_length - pretension / stiffness + trim,
                         if damped { rate + trim_rate } else { 0.0 },
                     )
                 }
             };
-            let arm = f.orientation * (*u * *exit_radius);
-            let aw = f.position + f.orientation * *a;
+            let arm = turn * (*u * *exit_radius);
+            let anchor_arm = turn * *a;
+            let aw = f.position + anchor_arm;
             let ew = m.position + arm;
             let d = aw - ew;
             let len = d.length();
@@ -383,7 +411,7 @@ impl Drive {
             let reeling = if string > 0.0 { string_rate } else { 0.0 };
             let stretch_rate = if damped {
                 let w = f.angular_velocity;
-                dir.dot(f.velocity + w.cross(aw - f.position) - m.velocity - w.cross(arm)) - reeling
+                dir.dot(f.velocity + w.cross(anchor_arm) - m.velocity - w.cross(arm)) - reeling
             } else {
                 0.0
             };
@@ -394,7 +422,7 @@ impl Drive {
             visit(
                 i,
                 TautString {
-                    anchor: aw,
+                    anchor_arm,
                     direction: dir,
                     stretch,
                     stiffness: *stiffness,

@@ -15,7 +15,7 @@ use polyroll_model::config::from_toml_str;
 use polyroll_model::drive::Ellipse;
 use polyroll_model::engine::{BodyState, State};
 use polyroll_model::presets::preset;
-use polyroll_model::suspension::{Drive, StringLengths, StringSchedule, Suspension};
+use polyroll_model::suspension::{Drive, StringLengths, StringSchedule, Suspension, Trim};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use std::sync::Arc;
 
@@ -676,6 +676,32 @@ fn strings_follow_the_drive_reference() {
         moved >= 30,
         "the face and heading references moved the target in {moved} of 40 poses"
     );
+}
+
+/// A trim's length and rate from the drive phase's sine and cosine (the angle-addition
+/// formulas) are a cos(alpha + phi) and -a w sin(alpha + phi) to round-off, for phases all
+/// round the circle and drive phases up to 45 rad; zero before the drive starts. Tolerance
+/// 1e-16 m and 1e-15 m/s for a = 4 mm: the direct formula's own argument alpha + phi carries a
+/// round-off of 1e-16 of 45 rad.
+#[test]
+fn a_trim_is_the_cosine_of_the_drive_phase_plus_its_own() {
+    let e = Ellipse {
+        theta0: 1.5 * PI,
+        ..ellipse(9.3, 0.03, 0.02, 0.25)
+    };
+    for k in 0..64 {
+        let phi = -PI + 2.0 * PI * k as f64 / 63.0;
+        let trim = Trim::new(0.004, phi);
+        for j in 0..50 {
+            let t = 0.25 + 0.0973 * j as f64;
+            let angle = e.omega * t + e.theta0 + phi;
+            let (l, rate) = trim.at(e.phase(t), e.omega);
+            assert!((l - 0.004 * angle.cos()).abs() < 1e-16, "phi {phi}, t {t}");
+            let want = -0.004 * e.omega * angle.sin();
+            assert!((rate - want).abs() < 1e-15, "phi {phi}, t {t}");
+        }
+        assert_eq!(trim.at(e.phase(0.2), e.omega), (0.0, 0.0));
+    }
 }
 
 /// A per-servo trim (a, phi) lengthens string K alone by a cos(w t + theta0 + phi) once the

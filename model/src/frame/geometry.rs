@@ -342,13 +342,9 @@ impl FrameGeometry {
     /// (frame to world, applied to rest-pose coordinates), is closest to -`ground_normal`
     /// (any non-zero vector pointing out of the ground, e.g. +z). Allocation-free.
     pub fn face_index(&self, orientation: DQuat, ground_normal: DVec3) -> usize {
-        let down = -ground_normal;
-        argmax(
-            self.polyhedron
-                .faces()
-                .iter()
-                .map(|f| (orientation * f.normal).dot(down)),
-        )
+        // Down in the frame's axes, once, rather than every face normal turned to the world.
+        let down = orientation.conjugate() * -ground_normal;
+        argmax(self.polyhedron.faces().iter().map(|f| f.normal.dot(down)))
     }
 }
 
