@@ -15,6 +15,12 @@ per step in `World::step` and in its contact solves, and the sub-steps and solve
         target/release/examples/stage_profile
 
 (needs valgrind; about 10 s a rollout. PRESETS=a,b to measure only some presets.)
+
+    python3 docs/instruction_counts.py --simulate BEFORE_POLYROLL AFTER_POLYROLL
+
+counts the whole `polyroll simulate --preset P --set sim.dt=H --duration 30 --json` instead
+(the rollout's metrics and the model's forces included, what its steps/s measure): the rows
+give instructions per step of the program, before and now.
 """
 import os
 import re
@@ -54,7 +60,35 @@ def measure(binary, preset, dt):
         }
 
 
+def measure_simulate(binary, preset, dt):
+    """Instructions per step of the whole `polyroll simulate` of a 30 s rollout."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "callgrind.out")
+        printed = subprocess.run(
+            ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", binary, "simulate",
+             "--preset", preset, "--set", f"sim.dt={dt}", "--duration", "30", "--json"],
+            capture_output=True, text=True, check=True).stdout
+        steps = int(re.search(r'"steps": (\d+)', printed).group(1))
+        text = subprocess.run(["callgrind_annotate", out], capture_output=True, text=True,
+                              check=True).stdout
+        total = int(re.search(r"([\d,]+) \(100.0%\)\s+PROGRAM TOTALS", text).group(1)
+                    .replace(",", ""))
+        return total / steps
+
+
+def main_simulate(before, after):
+    print("| preset | h | program instructions/step before | now |")
+    print("|---|---|---:|---:|")
+    for preset in PRESETS:
+        for dt, label in [("0.001", "1 ms"), ("0.016666666666666666", "1/60 s")]:
+            b, a = measure_simulate(before, preset, dt), measure_simulate(after, preset, dt)
+            print("| %s | %s | %.0f | %.0f |" % (preset, label, b, a))
+            sys.stdout.flush()
+
+
 def main():
+    if len(sys.argv) == 4 and sys.argv[1] == "--simulate":
+        return main_simulate(sys.argv[2], sys.argv[3])
     if len(sys.argv) != 3:
         sys.exit(__doc__)
     before, after = sys.argv[1], sys.argv[2]
