@@ -116,24 +116,35 @@ pub enum Suspension {
 /// L_i gains a cos(alpha + phi) with alpha = w t + theta0 the drive's phase (a in m, phi in
 /// rad). The same formula for the model's strings and for the servo schedule
 /// (`polyroll-hardware`).
+/// (Its fields are private so that the cosine and sine of phi, kept beside it, stay its own.)
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trim {
     /// Amplitude a, m.
-    pub amplitude: f64,
+    amplitude: f64,
     /// Phase phi, rad.
-    pub phase: f64,
+    phase: f64,
     /// (cos phi, sin phi), computed once.
     phase_trig: (f64, f64),
 }
 
 impl Trim {
-    /// The trim a cos(alpha + phi).
+    /// The trim a cos(alpha + phi): amplitude a in m, phase phi in rad.
     pub fn new(amplitude: f64, phase: f64) -> Self {
         Self {
             amplitude,
             phase,
             phase_trig: (phase.cos(), phase.sin()),
         }
+    }
+
+    /// Amplitude a, m.
+    pub fn amplitude(&self) -> f64 {
+        self.amplitude
+    }
+
+    /// Phase phi, rad.
+    pub fn phase(&self) -> f64 {
+        self.phase
     }
 
     /// The trim and its rate, (a cos(alpha + phi), -a w sin(alpha + phi)) in m and m/s, from

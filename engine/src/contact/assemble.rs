@@ -50,11 +50,18 @@ pub(crate) fn assemble(
         };
         let va = v_free[a] + w_free[a].cross(ra);
         let vb = v_free[b] + w_free[b].cross(rb);
+        // A side on a body that does not move (1/m = 0: the ground, a prescribed body) is
+        // read nowhere, neither in N (its pairs are left out below) nor by the kick: its
+        // angular rows stay zero.
         for (k, d) in dirs.iter().enumerate() {
-            row.ang_a[k] = ra.cross(*d);
-            row.ang_w_a[k] = inv_inertia_world[a] * row.ang_a[k];
-            row.ang_b[k] = -rb.cross(*d);
-            row.ang_w_b[k] = inv_inertia_world[b] * row.ang_b[k];
+            if inv_mass[a] != 0.0 {
+                row.ang_a[k] = ra.cross(*d);
+                row.ang_w_a[k] = inv_inertia_world[a] * row.ang_a[k];
+            }
+            if inv_mass[b] != 0.0 {
+                row.ang_b[k] = -rb.cross(*d);
+                row.ang_w_b[k] = inv_inertia_world[b] * row.ang_b[k];
+            }
         }
         let u_n = c.normal.dot(va - vb);
         normal_velocity.push(u_n);
@@ -174,10 +181,15 @@ pub(crate) fn apply_impulses(
             if l == 0.0 {
                 continue;
             }
-            v[c.body_a] += dirs[k] * (l * row.inv_mass_a);
-            w[c.body_a] += row.ang_w_a[k] * l;
-            v[c.body_b] -= dirs[k] * (l * row.inv_mass_b);
-            w[c.body_b] += row.ang_w_b[k] * l;
+            // (A body that does not move, 1/m = 0, gains nothing.)
+            if row.inv_mass_a != 0.0 {
+                v[c.body_a] += dirs[k] * (l * row.inv_mass_a);
+                w[c.body_a] += row.ang_w_a[k] * l;
+            }
+            if row.inv_mass_b != 0.0 {
+                v[c.body_b] -= dirs[k] * (l * row.inv_mass_b);
+                w[c.body_b] += row.ang_w_b[k] * l;
+            }
         }
     }
 }
