@@ -189,8 +189,6 @@ pub struct FaceReference {
     pub rotations: Vec<DQuat>,
     /// The ground's outward unit normal, world.
     pub ground_normal: DVec3,
-    /// Vertex loops of the faces, frame coordinates (the heading reference's edges).
-    pub loops: Vec<Vec<DVec3>>,
     /// Heading reference instead of face reference.
     pub heading: bool,
     /// The open-loop face sequence instead of a sensed face (`drive.reference = "sequence"`).
@@ -201,8 +199,8 @@ pub struct FaceReference {
 }
 
 impl FaceReference {
-    /// From the outward face normals (frame coordinates) and the index of the rest pose's
-    /// bottom face.
+    /// From the outward face normals and the faces' vertex loops (frame coordinates), and the
+    /// index of the rest pose's bottom face.
     pub fn new(
         normals: Vec<DVec3>,
         loops: Vec<Vec<DVec3>>,
@@ -228,7 +226,6 @@ impl FaceReference {
             normals,
             rotations,
             ground_normal,
-            loops,
             heading,
             sequence: None,
             edge_midpoints,
