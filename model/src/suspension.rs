@@ -491,15 +491,11 @@ impl Drive {
         let Some(faces) = &self.face_reference else {
             return 0;
         };
-        let down = frame_orientation.conjugate() * -faces.ground_normal;
-        let mut best = (f64::NEG_INFINITY, 0usize);
-        for (k, n) in faces.normals.iter().enumerate() {
-            let d = n.dot(down);
-            if d > best.0 {
-                best = (d, k);
-            }
-        }
-        best.1
+        crate::frame::geometry::face_below(
+            faces.normals.iter().copied(),
+            frame_orientation,
+            faces.ground_normal,
+        )
     }
 
     /// Q_k: for a face-referenced drive, the rotation (frame coordinates) taking the rest pose's

@@ -342,10 +342,25 @@ impl FrameGeometry {
     /// (frame to world, applied to rest-pose coordinates), is closest to -`ground_normal`
     /// (any non-zero vector pointing out of the ground, e.g. +z). Allocation-free.
     pub fn face_index(&self, orientation: DQuat, ground_normal: DVec3) -> usize {
-        // Down in the frame's axes, once, rather than every face normal turned to the world.
-        let down = orientation.conjugate() * -ground_normal;
-        argmax(self.polyhedron.faces().iter().map(|f| f.normal.dot(down)))
+        face_below(
+            self.polyhedron.faces().iter().map(|f| f.normal),
+            orientation,
+            ground_normal,
+        )
     }
+}
+
+/// The index of the face, among outward unit `normals` (frame coordinates, rest pose), that a
+/// frame turned by `orientation` rests on: the normal closest to -`ground_normal` (the first
+/// of equal ones). Down is taken into the frame's axes once, rather than every normal turned
+/// to the world. Shared by the rollout's face count and the face-referenced drive.
+pub fn face_below(
+    normals: impl Iterator<Item = DVec3>,
+    orientation: DQuat,
+    ground_normal: DVec3,
+) -> usize {
+    let down = orientation.conjugate() * -ground_normal;
+    argmax(normals.map(|n| n.dot(down)))
 }
 
 /// The index of the largest value (the first of equal ones); 0 for an empty iterator.
