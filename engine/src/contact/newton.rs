@@ -97,6 +97,27 @@ pub(crate) fn velocity(n_mat: &[f64], r: &[f64], eps: f64, lambda: &[f64], w: &m
     }
 }
 
+/// One contact's Alart-Curnier F = (F_n, F_t) (N s) at its impulse `l` (N s) and velocity `w`
+/// (m/s): a = l_n - rho w_n, z = l_t - rho w_t, F_n = l_n - max(0, a) and
+/// F_t = l_t - P_B(mu max(0, a))(z), rho = 1 / W_nn (kg) and mu its friction (module doc).
+/// Shared by [`residual`] and the line search's trials, so both evaluate the same F.
+#[inline(always)]
+fn contact_residual(mu: f64, rho: f64, l: [f64; 3], w: [f64; 3]) -> [f64; 3] {
+    let a = l[0] - rho * w[0];
+    let fn_ = l[0] - a.max(0.0);
+    let (z1, z2) = (l[1] - rho * w[1], l[2] - rho * w[2]);
+    let b = mu * a.max(0.0);
+    let zn = crate::math::planar_norm(z1, z2);
+    let (p1, p2) = if zn <= b {
+        (z1, z2)
+    } else if zn > 0.0 {
+        (b * z1 / zn, b * z2 / zn)
+    } else {
+        (0.0, 0.0)
+    };
+    [fn_, l[1] - p1, l[2] - p2]
+}
+
 /// F(lambda) given w; returns max_i |F_i| / rho_i, the residual as a velocity (m/s): F_n =
 /// rho w_n on an active contact.
 pub(crate) fn residual(
@@ -110,24 +131,10 @@ pub(crate) fn residual(
     let mut norm = 0.0f64;
     for (i, c) in contacts.iter().enumerate() {
         let k = 3 * i;
-        let a = lambda[k] - rho[i] * w[k];
-        let fn_ = lambda[k] - a.max(0.0);
-        let (z1, z2) = (
-            lambda[k + 1] - rho[i] * w[k + 1],
-            lambda[k + 2] - rho[i] * w[k + 2],
-        );
-        let b = c.friction * a.max(0.0);
-        let zn = crate::math::planar_norm(z1, z2);
-        let (p1, p2) = if zn <= b {
-            (z1, z2)
-        } else if zn > 0.0 {
-            (b * z1 / zn, b * z2 / zn)
-        } else {
-            (0.0, 0.0)
-        };
-        let (f1, f2) = (lambda[k + 1] - p1, lambda[k + 2] - p2);
-        f.extend_from_slice(&[fn_, f1, f2]);
-        norm = norm.max(fn_.abs().max(f1.abs()).max(f2.abs()) / rho[i]);
+        let l = [lambda[k], lambda[k + 1], lambda[k + 2]];
+        let fi = contact_residual(c.friction, rho[i], l, [w[k], w[k + 1], w[k + 2]]);
+        f.extend_from_slice(&fi);
+        norm = norm.max(fi[0].abs().max(fi[1].abs()).max(fi[2].abs()) / rho[i]);
     }
     norm
 }
@@ -159,15 +166,24 @@ fn line_search(
         s.w_step[j] += eps * n_mat[j * dim + j] * dl;
     }
     let mut alpha = 1.0;
+    s.trial.resize(dim, 0.0);
+    s.trial_w.resize(dim, 0.0);
+    s.trial_f.resize(dim, 0.0);
     for _ in 0..12 {
-        s.trial.clear();
-        s.trial
-            .extend(lambda.iter().zip(&s.step).map(|(l, d)| l + alpha * d));
-        s.trial_w.clear();
-        s.trial_w
-            .extend(s.w.iter().zip(&s.w_step).map(|(w, dw)| w + alpha * dw));
-        let trial_norm = residual(contacts, &s.rho, &s.trial, &s.trial_w, &mut s.trial_f);
-        let trial_psi = s.trial_f.iter().map(|x| x * x).sum::<f64>();
+        // The trial point lambda + alpha dl, its w + alpha W dl, F there, its norm and psi,
+        // contact by contact in one pass (psi summed in row order, as a sum over F would).
+        let (mut trial_norm, mut trial_psi) = (0.0f64, 0.0f64);
+        for (i, c) in contacts.iter().enumerate() {
+            let k = 3 * i;
+            let l = [0, 1, 2].map(|r| lambda[k + r] + alpha * s.step[k + r]);
+            let w = [0, 1, 2].map(|r| s.w[k + r] + alpha * s.w_step[k + r]);
+            let fi = contact_residual(c.friction, s.rho[i], l, w);
+            s.trial[k..k + 3].copy_from_slice(&l);
+            s.trial_w[k..k + 3].copy_from_slice(&w);
+            s.trial_f[k..k + 3].copy_from_slice(&fi);
+            trial_norm = trial_norm.max(fi[0].abs().max(fi[1].abs()).max(fi[2].abs()) / s.rho[i]);
+            trial_psi = trial_psi + fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
+        }
         if trial_psi <= (1.0 - 2e-4 * alpha) * psi {
             lambda.copy_from_slice(&s.trial);
             std::mem::swap(&mut s.w, &mut s.trial_w);
