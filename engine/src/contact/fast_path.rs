@@ -77,6 +77,9 @@ pub(crate) struct FastPathResult {
     pub attempts: u32,
     /// The condition that refused the last guess, if one did.
     pub refusal: Option<Refusal>,
+    /// Whether every correction of the last guess was a turned slip direction: its modes
+    /// were right, so its impulses are near the solution (within the turn).
+    pub turned_only: bool,
 }
 
 /// How long the fast path tries guesses.
@@ -120,6 +123,7 @@ pub(crate) fn solve(
     let slip_tol = IMPENDING_SLIP * v_scale;
     let mut attempts = 0;
     let mut refusal = None;
+    let mut turned_only = false;
     scratch.tried.clear();
     while attempts < budget.max {
         scratch.tried.push(modes_hash(&scratch.guess));
@@ -127,10 +131,11 @@ pub(crate) fn solve(
         lambda.iter_mut().for_each(|l| *l = 0.0);
         if !solve_guess(n_mat, r, dim, contacts, regularization, scratch, lambda) {
             refusal = Some(Refusal::Singular);
+            turned_only = false;
             break;
         }
         // KKT check; every violation also corrects the guess for the next attempt.
-        let mut turned_only = true;
+        turned_only = true;
         refusal = None;
         for (i, c) in contacts.iter().enumerate() {
             let row = 3 * i;
@@ -183,6 +188,7 @@ pub(crate) fn solve(
                 accepted: true,
                 attempts,
                 refusal: None,
+                turned_only: false,
             };
         }
         // A turned slip direction is a continuous correction: iterated here it converges
@@ -203,6 +209,7 @@ pub(crate) fn solve(
         accepted: false,
         attempts,
         refusal,
+        turned_only: turned_only && refusal.is_some(),
     }
 }
 
@@ -304,5 +311,49 @@ mod tests {
         let long: Vec<Guess> = (0..32).map(|k| if k == 31 { o } else { s }).collect();
         let other: Vec<Guess> = (0..32).map(|k| if k == 0 { o } else { s }).collect();
         assert_ne!(modes_hash(&long), modes_hash(&other));
+    }
+
+    /// One contact with N = I (1/kg), closing at 1 m/s and slipping at 2 m/s along t1, mu 0.5:
+    /// the solution slides with lambda = (1, -0.5, 0) N s. A slide guess whose direction is
+    /// off is refused for the turn alone (`turned_only`: its impulses are within the turn of
+    /// the solution); a stick guess is refused because its friction leaves the cone, a mode
+    /// that changed, and is not; the right guess is accepted and is not refused at all.
+    #[test]
+    fn only_a_guess_refused_for_a_turned_direction_alone_is_turned_only() {
+        let n_mat = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        let r = [-1.0, 2.0, 0.0];
+        let contacts = [Contact {
+            pair: 0,
+            body_a: 1,
+            body_b: 0,
+            point: glam::DVec3::ZERO,
+            normal: glam::DVec3::Z,
+            tangents: [glam::DVec3::X, glam::DVec3::Y],
+            gap: 0.0,
+            feature: 0,
+            friction: 0.5,
+            restitution: 0.0,
+        }];
+        let once = Attempts {
+            max: 1,
+            until_turned: true,
+        };
+        let run = |guess: Guess| {
+            let mut scratch = FastPathScratch::default();
+            scratch.reserve(1);
+            scratch.guess.push(guess);
+            let mut lambda = [0.0; 3];
+            let res = solve(&n_mat, &r, &contacts, 0.0, once, &mut scratch, &mut lambda);
+            (res, lambda)
+        };
+        let (turned, _) = run(Guess::Slide([-0.8, -0.6]));
+        assert_eq!(turned.refusal, Some(Refusal::SlideTurned));
+        assert!(turned.turned_only);
+        let (stick, _) = run(Guess::Stick);
+        assert_eq!(stick.refusal, Some(Refusal::StickSlides));
+        assert!(!stick.turned_only);
+        let (right, lambda) = run(Guess::Slide([-1.0, 0.0]));
+        assert!(right.accepted && !right.turned_only);
+        assert_eq!(lambda, [1.0, -0.5, 0.0]);
     }
 }

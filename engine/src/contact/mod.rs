@@ -218,7 +218,8 @@ pub enum SolvePath {
     NoContact,
     /// The active-set guess satisfied the QP's optimality conditions.
     FastPath,
-    /// The semismooth Newton iteration converged from the fast path's last guess.
+    /// The semismooth Newton iteration converged (from the fast path's last guess, or the
+    /// warm start), or its iterate's modes polished by the fast path did.
     Newton,
     /// The lagged-cone fixed point with its QPs solved by Newton in the primal velocities.
     Primal,
