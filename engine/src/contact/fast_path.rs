@@ -209,7 +209,7 @@ pub(crate) fn solve(
         accepted: false,
         attempts,
         refusal,
-        turned_only: turned_only && refusal.is_some(),
+        turned_only,
     }
 }
 
