@@ -326,8 +326,8 @@ fn ctrl_c_stops_the_play_safely() {
     emu.finish();
 }
 
-/// A scratch folder, created.
-fn scratch_dir(name: &str) -> std::path::PathBuf {
+/// A scratch folder, created (removed when the guard drops).
+fn scratch_dir(name: &str) -> common::Scratch {
     let dir = scratch(name);
     std::fs::create_dir_all(&dir).unwrap();
     dir
