@@ -115,7 +115,8 @@ fn silent_cases_now_speak() {
         one_line(&err).contains("frame.inertia: expected a model name"),
         "{err}"
     );
-    // An engine failure is printed once.
+    // A run-away rollout is printed once, with the stability limit it crossed: at w = 1000
+    // rad/s the default spring k = m_m w^2 (Eq. 4) puts the limit 2 / w' at the 1 ms step.
     let (code, _, err) = polyroll(&[
         "simulate",
         "--preset",
@@ -127,7 +128,8 @@ fn silent_cases_now_speak() {
     ]);
     assert_eq!(code, 2);
     let line = one_line(&err);
-    assert_eq!(line.matches("non-finite").count(), 1, "{line}");
+    assert_eq!(line.matches("diverged").count(), 1, "{line}");
+    assert_eq!(line.matches("stability limit").count(), 1, "{line}");
 }
 
 #[test]

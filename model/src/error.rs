@@ -43,6 +43,17 @@ pub enum ModelError {
     /// The engine failed during a rollout.
     #[error("rollout: {0}")]
     Step(polyroll_engine::StepError),
+    /// A rollout whose state ran away (finite, but faster than any rolling robot moves): an
+    /// explicit step above the suspension's stability limit, most often.
+    #[error("rollout diverged at t = {time_s:.4} s: {what}{hint}")]
+    Diverged {
+        /// Simulated time, s.
+        time_s: f64,
+        /// Which body moves how fast.
+        what: String,
+        /// What the step size has to do with it (empty if nothing is known).
+        hint: String,
+    },
 }
 
 // By hand rather than `#[from]`: the message already holds the engine's, and a `source` would

@@ -136,6 +136,50 @@ pub fn run_with(
     run_watched(robot, dt, duration, record, &mut Watch::default())
 }
 
+/// A body speed (m/s) and spin (rad/s) that no rolling robot reaches, by four orders: a state
+/// beyond them is a run-away integration, not motion.
+const RUNAWAY_SPEED: f64 = 1e3;
+const RUNAWAY_SPIN: f64 = 1e4;
+
+/// The error of a state that ran away (a finite state blows up exponentially when the step is
+/// above the suspension's stability limit; the midpoint scheme usually reaches non-finite
+/// values first, the Euler scheme not always), with the stability limit when the step is near
+/// or above it.
+fn diverged(robot: &Robot, state: &polyroll_engine::State, dt: f64) -> Option<ModelError> {
+    let bodies = [
+        Some((robot.frame, "frame")),
+        robot.mass.map(|m| (m, "moving mass")),
+    ];
+    let what = bodies.into_iter().flatten().find_map(|(id, name)| {
+        let b = &state.bodies[id.0];
+        let (v, w) = (b.velocity.length(), b.angular_velocity.length());
+        (v > RUNAWAY_SPEED || w > RUNAWAY_SPIN)
+            .then(|| format!("the {name} moves at {v:.3e} m/s, turning at {w:.3e} rad/s"))
+    })?;
+    Some(ModelError::Diverged {
+        time_s: state.time,
+        what,
+        hint: stability_hint(robot, dt),
+    })
+}
+
+/// The suspension's stability limit beside the step `dt` (s), when the step is above half of
+/// it (where the frame's turning and the damping can make it unstable); empty otherwise.
+fn stability_hint(robot: &Robot, dt: f64) -> String {
+    let (Some(d), Some((m_m, _))) = (&robot.drive, robot.moving_mass) else {
+        return String::new();
+    };
+    let limit = d.stability_limit_s(m_m, robot.frame_mass);
+    if dt > 0.5 * limit {
+        format!(
+            "; sim.dt = {dt} s against the suspension's stability limit 2 / w = {limit:.4} s \
+             (w^2 = k (1/m_m + 1/m_f)): lower sim.dt or the stiffness"
+        )
+    } else {
+        String::new()
+    }
+}
+
 /// A wall-clock budget and a progress callback for a long rollout.
 #[derive(Default)]
 pub struct Watch<'a> {
@@ -155,6 +199,17 @@ pub fn run_watched(
 ) -> Result<Rollout, ModelError> {
     let mut world = World::new(robot.model.clone(), robot.state.clone())?;
     let steps = (duration / dt).round() as u64;
+    // A rollout of no step would report a summary of nothing as if it had run.
+    if steps == 0 {
+        return Err(ModelError::range(
+            "sim.duration",
+            format!("{duration} s"),
+            format!(
+                "[{}, 100000] s (at least half a step of sim.dt = {dt} s)",
+                0.5 * dt
+            ),
+        ));
+    }
     let mut metrics = Metrics::new(robot, world.state());
     let every = (1.0 / (robot.config.sim.sample_rate * dt)).round().max(1.0) as u64;
     let mut trajectory = Vec::new();
@@ -182,7 +237,25 @@ pub fn run_watched(
                 p(done, wall);
             }
         }
-        let stats = *world.step(dt)?;
+        let stats = match world.step(dt) {
+            Ok(stats) => *stats,
+            // A step above the suspension's stability limit ends in non-finite values: said so.
+            Err(e) => {
+                let hint = stability_hint(robot, dt);
+                return Err(if hint.is_empty() {
+                    ModelError::from(e)
+                } else {
+                    ModelError::Diverged {
+                        time_s: world.state().time,
+                        what: format!("the engine stopped: {e}"),
+                        hint,
+                    }
+                });
+            }
+        };
+        if let Some(e) = diverged(robot, world.state(), dt) {
+            return Err(e);
+        }
         metrics.record(robot, world.state(), dt, &stats);
         ledger.record(&stats);
         if record && (k + 1) % every == 0 {

@@ -248,6 +248,21 @@ struct TautString {
 }
 
 impl Drive {
+    /// The explicit step's stability limit 2 / w (s) of the suspension alone: w^2 =
+    /// k (1/m_m + 1/m_f) for its stiffness k (N/m; the strings' springs summed, a bound of
+    /// their stiffness matrix's largest eigenvalue) between the mass m_m and the frame m_f
+    /// (kg). The frame's turning and the damping lower the true limit, so a step above this
+    /// one is unstable for certain and a step near it may be too.
+    pub fn stability_limit_s(&self, mass_kg: f64, frame_kg: f64) -> f64 {
+        let k = match &self.suspension {
+            Suspension::Spring { stiffness, .. } => *stiffness,
+            Suspension::Strings {
+                anchors, stiffness, ..
+            } => *stiffness * anchors.len() as f64,
+        };
+        2.0 / (k * (1.0 / mass_kg + 1.0 / frame_kg)).sqrt()
+    }
+
     /// Forces: (on the mass at its centre, on the frame, torque on the frame about its centre of
     /// mass), world frame, N and N m. Also the largest single spring or string force, N, and
     /// the elastic energy of the springs, J (1/2 k |x_m - x_rest|^2, or 1/2 k s^2 summed over

@@ -193,3 +193,46 @@ fn sliding_cube_stops_after_v0_squared_over_2_mu_g() {
     assert_eq!((s.hops, s.airborne_time_s), (0, 0.0));
     assert_eq!(s.fitness, 0.0);
 }
+
+/// The suspension's stability limit is 2 / w with w^2 = k (1/m_m + 1/m_f), and it is the limit
+/// of the explicit step: the octagon gait with a stiff spring (k = 1e4 N/m) stepped by the
+/// Euler scheme runs at a fifth of it and stops with a `Diverged` error naming the limit above
+/// it (the state would otherwise run away to 1e60 m, finite, and be reported as a result). A
+/// zero-step rollout (duration below half a step) is refused too.
+#[test]
+fn a_step_above_the_stability_limit_is_an_error_naming_it() {
+    let build = |dt: f64| {
+        let sets = [
+            "mass.stiffness=1e4".to_string(),
+            "sim.scheme=\"euler\"".to_string(),
+            format!("sim.dt={dt:?}"),
+            "sim.duration=2.0".to_string(),
+        ];
+        let c = polyroll_model::presets::preset("octagon-rolling", &sets).unwrap();
+        Robot::build(&c).unwrap()
+    };
+    let probe = build(1e-3);
+    let (m_m, _) = probe.moving_mass.unwrap();
+    let limit = probe
+        .drive
+        .as_ref()
+        .unwrap()
+        .stability_limit_s(m_m, probe.frame_mass);
+    let expected = 2.0 / (1e4 * (1.0 / m_m + 1.0 / probe.frame_mass)).sqrt();
+    assert!(
+        (limit - expected).abs() <= 1e-15 * expected,
+        "{limit} vs {expected}"
+    );
+    let fine = build(0.2 * limit);
+    assert!(rollout::run(&fine, false).is_ok());
+    let coarse = build((1.4 * limit).min(0.05));
+    match rollout::run(&coarse, false) {
+        Err(polyroll_model::ModelError::Diverged { hint, .. }) => {
+            assert!(hint.contains("stability limit"), "{hint}")
+        }
+        other => panic!("expected a divergence, got {:?}", other.map(|r| r.summary)),
+    }
+    let none = cube(&["sim.duration=0.0004"]);
+    let err = rollout::run(&none, false).unwrap_err().to_string();
+    assert!(err.contains("half a step"), "{err}");
+}
