@@ -98,6 +98,19 @@ fn resume_refuses_another_design() {
         &d,
     ]);
     assert_eq!(code, 0, "{err}");
+    // individuals.csv's gene columns hold the fields' values in their units (the optimizer's
+    // own genes are in [0, 1]): every drive.omega within its bounds 8..10 rad/s.
+    let individuals = std::fs::read_to_string(dir.join("individuals.csv")).unwrap();
+    let mut lines = individuals.lines();
+    assert_eq!(lines.next(), Some("generation,seed,fitness,drive.omega"));
+    let omegas: Vec<f64> = lines
+        .map(|l| l.rsplit(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(!omegas.is_empty());
+    assert!(
+        omegas.iter().all(|w| (8.0..=10.0).contains(w)),
+        "{omegas:?}"
+    );
     let (code, _, err) = polyroll(&[
         "optimize",
         "--resume",
@@ -118,7 +131,8 @@ fn resume_refuses_another_design() {
 fn a_run_where_every_evaluation_fails_exits_1_without_best_toml() {
     let dir = scratch("failing");
     let d = dir.to_string_lossy().into_owned();
-    // Every drive radius r1 in 0.5-0.6 m reaches beyond the frame: every robot fails to build.
+    // Every spring of 1e4-2e4 N/m has its explicit stability limit below the 1/60 s Euler step
+    // (0.0122 s at 1e4 N/m): every robot builds, every rollout diverges.
     let (code, _, err) = polyroll(&[
         "optimize",
         "--objective",
@@ -127,8 +141,14 @@ fn a_run_where_every_evaluation_fails_exits_1_without_best_toml() {
         "cmaes",
         "--preset",
         "octagon-rolling",
+        "--set",
+        "sim.scheme=\"euler\"",
+        "--set",
+        "sim.dt=1/60",
+        "--set",
+        "sim.duration=1",
         "--genes",
-        "drive.r1=0.5:0.6",
+        "mass.stiffness=1e4:2e4",
         "--generations",
         "2",
         "--quiet",
@@ -137,7 +157,7 @@ fn a_run_where_every_evaluation_fails_exits_1_without_best_toml() {
     ]);
     assert_eq!(code, 1, "{err}");
     assert!(
-        err.contains("every one of the") && err.contains("drive.r1"),
+        err.contains("every one of the") && err.contains("diverged"),
         "{err}"
     );
     assert!(!dir.join("best.toml").exists());
@@ -239,4 +259,33 @@ fn individuals_are_appended_and_a_resumed_run_writes_the_same_files() {
     assert_eq!(read(&a, "individuals.csv").lines().count(), 1 + 5 * 12);
     assert_eq!(read(&a, "best.toml"), read(&b, "best.toml"));
     let _ = (std::fs::remove_dir_all(&a), std::fs::remove_dir_all(&b));
+}
+
+/// `--method hybrid` gives the GA two thirds of the budget and the local search the rest (its
+/// default GA share once equalled the whole default budget, and the local search never ran).
+#[test]
+fn a_hybrid_run_ends_with_its_local_search() {
+    for (budget, ga, local) in [(None, 20, 10), (Some("9"), 6, 3)] {
+        let dir = scratch("hybrid");
+        let d = dir.to_string_lossy().into_owned();
+        let mut args = vec!["optimize", "--objective", "analytic", "--method", "hybrid"];
+        if let Some(g) = budget {
+            args.extend(["--generations", g]);
+        }
+        args.extend(["--quiet", "--out", &d]);
+        let (code, _, err) = polyroll(&args);
+        assert_eq!(code, 0, "{err}");
+        let history = std::fs::read_to_string(dir.join("history.csv")).unwrap();
+        let count = |m: &str| {
+            history
+                .lines()
+                .filter(|l| l.contains(&format!(",{m},")))
+                .count()
+        };
+        assert_eq!(
+            (count("ga"), count("nelder-mead")),
+            (ga, local),
+            "{history}"
+        );
+    }
 }

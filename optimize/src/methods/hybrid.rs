@@ -92,16 +92,11 @@ pub struct HybridState {
 
 impl HybridParams {
     pub(crate) fn validate(&self, dimension: usize) -> Result<()> {
-        let first = match &self.global {
-            GlobalMethod::Ga(p) => {
-                p.validate("hybrid.global")?;
-                p.start_population
-            }
-            GlobalMethod::Fga(p) => {
-                p.validate("hybrid.global")?;
-                p.population
-            }
-        } as u64;
+        match &self.global {
+            GlobalMethod::Ga(p) => p.validate("hybrid.global")?,
+            GlobalMethod::Fga(p) => p.validate("hybrid.global")?,
+        }
+        let first = self.first_generation();
         ensure(
             self.global_generations.is_some() || self.global_evaluations.is_some(),
             "hybrid",
@@ -123,6 +118,14 @@ impl HybridParams {
             LocalMethod::NelderMead(p) => p.validate("hybrid.local", dimension, false),
             LocalMethod::Cmaes(p) => p.validate("hybrid.local", dimension, false),
         }
+    }
+
+    /// Evaluations of the global phase's first generation (its start population).
+    pub fn first_generation(&self) -> u64 {
+        (match &self.global {
+            GlobalMethod::Ga(p) => p.start_population,
+            GlobalMethod::Fga(p) => p.population,
+        }) as u64
     }
 
     pub(crate) fn init(&self, dimension: usize, seed: u64) -> HybridState {

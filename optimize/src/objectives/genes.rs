@@ -122,18 +122,23 @@ pub fn parse_genes(text: &str) -> Result<Vec<ConfigGene>, String> {
 }
 
 /// Checks that both bounds of every gene are allowed values of its field in `base` (the
-/// configuration's own range check, so the message names the field and its range).
+/// configuration's own range check, so the message names the field and its range), and that a
+/// robot builds from them.
 pub fn check_genes(base: &Config, genes: &[ConfigGene]) -> Result<(), String> {
     for g in genes {
         for (which, v) in [("lo", g.lo), ("hi", g.hi)] {
             let mut c = base.clone();
             g.apply(&mut c, v)?;
-            c.validate().map_err(|e| {
+            // The configuration's checks, then the robot's (a servo K beyond the design's
+            // strings passes the first): every evaluation would fail the same way.
+            let fails = |e: String| {
                 format!(
                     "--genes {}={}:{}: its {which} bound fails: {e}",
                     g.path, g.lo, g.hi
                 )
-            })?;
+            };
+            c.validate().map_err(|e| fails(e.to_string()))?;
+            polyroll_model::Robot::build(&c).map_err(|e| fails(e.to_string()))?;
         }
     }
     Ok(())

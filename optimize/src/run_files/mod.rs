@@ -102,6 +102,7 @@ impl OpenRun {
         let dir = RunDir::open(
             out,
             &problem.names(),
+            problem.decoder(),
             resume.then(|| optimizer.generation()),
         )?;
         Ok(OpenRun {

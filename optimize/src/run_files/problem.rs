@@ -60,28 +60,24 @@ impl Problem {
     /// (in their units) otherwise.
     pub fn params(&self, genes: &[f64]) -> Vec<(String, f64)> {
         match self {
-            Problem::Analytic(_) => {
-                let g: [f64; 12] = genes.try_into().unwrap_or([0.0; 12]);
-                let v = polyroll_model::analytic::faithful::find_vars(&g);
-                [
-                    ("mf", v.mf),
-                    ("mm", v.mm),
-                    ("pox", v.pox),
-                    ("poy", v.poy),
-                    ("l", v.l),
-                    ("n", v.n),
-                    ("r1_frac", v.r1_frac),
-                    ("r2_frac", v.r2_frac),
-                    ("rm", v.rm),
-                    ("mu", v.mu),
-                    ("phi", v.phi),
-                    ("omega", v.omega),
-                ]
-                .into_iter()
-                .map(|(k, x)| (k.to_string(), x))
-                .collect()
-            }
+            Problem::Analytic(_) => analytic_params(genes),
             Problem::Sim(o) => o.params(genes),
+        }
+    }
+
+    /// The decoded genes' values as [`Problem::params`] gives them, by a function that owns what
+    /// it needs (for individuals.csv's writer, which outlives a borrow of the problem).
+    pub fn decoder(&self) -> Decoder {
+        match self {
+            Problem::Analytic(_) => Box::new(|genes: &[f64]| {
+                analytic_params(genes).into_iter().map(|(_, v)| v).collect()
+            }),
+            Problem::Sim(o) => {
+                let specs = o.genes().to_vec();
+                Box::new(move |genes: &[f64]| {
+                    specs.iter().zip(genes).map(|(g, x)| g.value(*x)).collect()
+                })
+            }
         }
     }
 
@@ -113,4 +109,30 @@ impl Problem {
             }
         }
     }
+}
+
+/// A run's decoded genes, in their units, by a function that owns what it needs.
+pub type Decoder = Box<dyn Fn(&[f64]) -> Vec<f64> + Send + Sync>;
+
+/// (name, value) of the report's 12 `find_vars` genes (each in [0, 1]) decoded.
+fn analytic_params(genes: &[f64]) -> Vec<(String, f64)> {
+    let g: [f64; 12] = genes.try_into().unwrap_or([0.0; 12]);
+    let v = polyroll_model::analytic::faithful::find_vars(&g);
+    [
+        ("mf", v.mf),
+        ("mm", v.mm),
+        ("pox", v.pox),
+        ("poy", v.poy),
+        ("l", v.l),
+        ("n", v.n),
+        ("r1_frac", v.r1_frac),
+        ("r2_frac", v.r2_frac),
+        ("rm", v.rm),
+        ("mu", v.mu),
+        ("phi", v.phi),
+        ("omega", v.omega),
+    ]
+    .into_iter()
+    .map(|(k, x)| (k.to_string(), x))
+    .collect()
 }

@@ -161,13 +161,26 @@ impl RunRequest {
 
     /// The method, with the population if given.
     pub fn method(&self) -> Result<Method> {
-        Method::from_name(self.method_name(), self.population).ok_or_else(|| {
-            run_error(format!(
-                "--method {}: allowed {}",
-                self.method_name(),
-                Method::NAMES.join(", ")
-            ))
-        })
+        let mut method =
+            Method::from_name(self.method_name(), self.population).ok_or_else(|| {
+                run_error(format!(
+                    "--method {}: allowed {}",
+                    self.method_name(),
+                    Method::NAMES.join(", ")
+                ))
+            })?;
+        if let Method::Hybrid(p) = &mut method {
+            // The GA's share of the run: two thirds of its generations (or, with an evaluation
+            // budget alone, of its evaluations, at least the GA's first generation), so that
+            // the local search from its best has the last third.
+            let budget = self.budget();
+            p.global_generations = budget.max_generations.map(|g| (2 * g / 3).max(1));
+            p.global_evaluations = match (budget.max_generations, budget.max_evaluations) {
+                (None, Some(e)) => Some((2 * e / 3).max(p.first_generation())),
+                _ => None,
+            };
+        }
+        Ok(method)
     }
 
     /// The budget: the generations and/or evaluations given; without either, 3 rounds for

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::history_svg::history_svg;
-use super::problem::Problem;
+use super::problem::{Decoder, Problem};
 use crate::error::{OptimizeError, Result};
 use crate::record::{Individual, RunResult};
 use crate::run::Optimizer;
@@ -27,6 +27,8 @@ pub struct RunDir {
     dir: PathBuf,
     individuals: std::io::BufWriter<std::fs::File>,
     individuals_path: PathBuf,
+    /// The genes' values in their units, individuals.csv's columns.
+    decode: Decoder,
     last_save: Instant,
 }
 
@@ -40,10 +42,17 @@ pub struct Finished {
 }
 
 impl RunDir {
-    /// Opens `dir` (which exists) for a run whose genes are `names`. individuals.csv is new for
-    /// a new run; for a run resumed at generation `resume_at`, the existing file cut to the
-    /// generations before it (a run killed after its last checkpoint appended more).
-    pub fn open(dir: &Path, names: &[String], resume_at: Option<u64>) -> Result<Self> {
+    /// Opens `dir` (which exists) for a run whose decoded genes are `names`, their values in
+    /// their units given by `decode` (individuals.csv's columns; the optimizer's genes are in
+    /// [0, 1]). individuals.csv is new for a new run; for a run resumed at generation
+    /// `resume_at`, the existing file cut to the generations before it (a run killed after its
+    /// last checkpoint appended more).
+    pub fn open(
+        dir: &Path,
+        names: &[String],
+        decode: Decoder,
+        resume_at: Option<u64>,
+    ) -> Result<Self> {
         let path = dir.join("individuals.csv");
         let mut text = format!("generation,seed,fitness,{}\n", names.join(","));
         if let Some(generation) = resume_at
@@ -66,6 +75,7 @@ impl RunDir {
             dir: dir.to_path_buf(),
             individuals: std::io::BufWriter::new(file),
             individuals_path: path,
+            decode,
             last_save: Instant::now(),
         })
     }
@@ -83,7 +93,8 @@ impl RunDir {
 
     fn append(&mut self, individuals: &[Individual]) -> Result<()> {
         for i in individuals {
-            let genes: Vec<String> = i.genes.iter().map(|g| g.to_string()).collect();
+            let values = (self.decode)(&i.genes);
+            let genes: Vec<String> = values.iter().map(|g| g.to_string()).collect();
             writeln!(
                 self.individuals,
                 "{},{},{},{}",
