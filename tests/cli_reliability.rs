@@ -228,3 +228,41 @@ fn a_schedule_over_the_stall_torque_is_infeasible_on_torque() {
     }
     assert!(!c["rolls"].as_bool().unwrap());
 }
+
+/// The README's `simulate --out run/ --replay run/replay.html`: the replay goes into the folder
+/// that the same run creates (checked as that folder, not refused for not existing yet).
+#[test]
+fn a_replay_inside_the_new_out_folder_is_written_there() {
+    let out = scratch("replay-in-out");
+    let o = format!("{}/", out.display());
+    let replay = out.join("replay.html");
+    let (code, _, err) = polyroll(&[
+        "simulate",
+        "--preset",
+        "octagon-rolling",
+        "--duration",
+        "0.2",
+        "--out",
+        &o,
+        "--replay",
+        &replay.to_string_lossy(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(replay.is_file() && out.join("summary.json").is_file());
+    // A replay in another folder that does not exist is still refused.
+    let elsewhere = scratch("replay-elsewhere");
+    let (code, _, err) = polyroll(&[
+        "simulate",
+        "--preset",
+        "octagon-rolling",
+        "--duration",
+        "0.2",
+        "--out",
+        &elsewhere.to_string_lossy(),
+        "--replay",
+        &out.join("missing").join("replay.html").to_string_lossy(),
+    ]);
+    assert_eq!(code, 2);
+    assert!(one_line(&err).contains("does not exist"), "{err}");
+    assert!(!elsewhere.exists());
+}

@@ -332,3 +332,55 @@ fn scratch_dir(name: &str) -> common::Scratch {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// A schedule CSV is checked against the servo it is played on (it holds no servo model): the
+/// report's prototype schedule is refused for the AX-12+ unless --allow-infeasible, the
+/// AX-18A schedule of prototype-rolling plays on the AX-18A, and the flags that cut a schedule
+/// from a design are refused beside it.
+#[test]
+fn a_schedule_csv_is_checked_against_the_servo_it_plays_on() {
+    let dir = scratch_dir("csv-check");
+    let cut = |preset: &str, name: &str| {
+        let file = dir.join(name);
+        let (code, _, err) = polyroll(&[
+            "schedule",
+            "--preset",
+            preset,
+            "--no-closed-loop",
+            "--allow-infeasible",
+            "--out",
+            &file.to_string_lossy(),
+        ]);
+        assert!(code == 0 || code == 1, "{err}");
+        file.to_string_lossy().into_owned()
+    };
+    let slow = cut("prototype-icosahedron", "report.csv");
+    let (code, _, err) = polyroll(&["play", "--dry-run", "--schedule", &slow]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("infeasible") && err.contains("ax12"), "{err}");
+    let (code, _, err) = polyroll(&[
+        "play",
+        "--dry-run",
+        "--schedule",
+        &slow,
+        "--allow-infeasible",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let fast = cut("prototype-rolling", "rolling.csv");
+    let (code, _, err) = polyroll(&["play", "--dry-run", "--schedule", &fast, "--servo", "ax18a"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = polyroll(&["play", "--dry-run", "--schedule", &fast]);
+    assert_eq!(code, 2, "AX-12+ too slow for the AX-18A schedule: {err}");
+    let (code, _, err) = polyroll(&[
+        "play",
+        "--dry-run",
+        "--schedule",
+        &fast,
+        "--servo",
+        "ax18a",
+        "--ids",
+        "20..31",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--ids does not apply to --schedule"), "{err}");
+}

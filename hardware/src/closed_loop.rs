@@ -204,27 +204,32 @@ pub fn closed_loop_check(
     robot: &Robot,
     schedule: &Schedule,
 ) -> Result<ClosedLoopReport, HardwareError> {
+    let period = schedule.period_s();
+    let omega = schedule.path().omega_rad_per_s();
+    let start = schedule.start_drive_time_s() + SETTLE_PERIODS * period;
+    let too_short = || HardwareError::InvalidSchedule {
+        reason: format!(
+            "sim.duration = {} s is too short for the closed-loop check: it needs at least \
+             {:.3} s (first step at {:.3} s, {SETTLE_PERIODS} periods to settle, 1 to compare)",
+            robot.config.sim.duration,
+            start + period,
+            schedule.start_drive_time_s()
+        ),
+    };
+    // Before anything runs: the rollouts end at sim.duration at the latest.
+    if robot.config.sim.duration < start + period {
+        return Err(too_short());
+    }
     let playback = Arc::new(ServoPlayback::for_robot(schedule, robot)?);
     let geometry = StringGeometry::from_robot(robot)?;
     let executed_robot = robot_with_string_lengths(robot, playback.clone())?;
     let intended = rollout::run(robot, true)?;
     let executed = rollout::run(&executed_robot, true)?;
 
-    let period = schedule.period_s();
-    let omega = schedule.path().omega_rad_per_s();
-    let start = schedule.start_drive_time_s() + SETTLE_PERIODS * period;
     let last = intended.trajectory.last().map_or(0.0, |s| s.t);
     let whole_periods = ((last - start) / period).floor();
     if whole_periods < 1.0 {
-        return Err(HardwareError::InvalidSchedule {
-            reason: format!(
-                "sim.duration = {} s is too short for the closed-loop check: it needs at least \
-                 {:.3} s (first step at {:.3} s, {SETTLE_PERIODS} periods to settle, 1 to compare)",
-                robot.config.sim.duration,
-                start + period,
-                schedule.start_drive_time_s()
-            ),
-        });
+        return Err(too_short());
     }
     let window_s = [start, start + whole_periods * period];
     let axes = |t: f64| {

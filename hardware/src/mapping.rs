@@ -44,9 +44,20 @@ pub enum StringMapping {
 }
 
 impl StringMapping {
-    /// A pulley of radius `radius_m`, in m; finite and > 0.
+    /// A pulley of radius `radius_m`, in m; in (0, 0.5] (the design's `servos.pulley_radius`
+    /// allows the same).
     pub fn pulley(radius_m: f64) -> Result<Self, HardwareError> {
         check_positive("pulley_radius_m", radius_m, "m")?;
+        let max = polyroll_model::config::MAX_PULLEY_RADIUS_M;
+        if radius_m > max {
+            return Err(HardwareError::out_of_range(
+                "pulley_radius_m",
+                radius_m,
+                0.0,
+                max,
+                "m",
+            ));
+        }
         Ok(Self::Pulley { radius_m })
     }
 

@@ -22,7 +22,8 @@ use crate::control_table as ct;
 use crate::export_csv::CsvSchedule;
 use crate::protocol::{InstructionPacket, ServoId, sync_write_goal_position_and_speed};
 use crate::schedule::Schedule;
-use crate::units::{SpeedUnits, Ticks};
+use crate::servo::ServoSpec;
+use crate::units::{SPEED_UNITS_PER_TICK_PER_S, SpeedUnits, Ticks};
 
 /// What is played: servo IDs, the step time, and each step's (goal, speed) per servo.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,6 +64,24 @@ impl Playlist {
                 csv.rows.len()
             ));
         }
+        if let Some((i, r)) = csv
+            .rows
+            .iter()
+            .enumerate()
+            .find(|(_, r)| !r.time_s.is_finite())
+        {
+            return Err(format!(
+                "--schedule: row {}: t_s = {} is not a finite time",
+                i + 2,
+                r.time_s
+            ));
+        }
+        if csv.rows[0].time_s < 0.0 {
+            return Err(format!(
+                "--schedule: row 2: t_s = {} s is out of range: a schedule starts at t_s >= 0",
+                csv.rows[0].time_s
+            ));
+        }
         let step_s = csv.rows[1].time_s - csv.rows[0].time_s;
         for (i, w) in csv.rows.windows(2).enumerate() {
             let h = w[1].time_s - w[0].time_s;
@@ -81,6 +100,26 @@ impl Playlist {
             step_s,
             steps: (0..cycles).flat_map(|_| one.iter().cloned()).collect(),
         })
+    }
+
+    /// The first move that `servo` certainly cannot make in its step: (step, servo, the speed it
+    /// needs, the usable ceiling), in speed units, from the change of the goals between
+    /// consecutive steps (a loop's wrap from its last step to its first included when it plays
+    /// more than once). A goal is a whole tick, within half a tick of the position it stands
+    /// for, so the move needs at least K_u (|dp| - 1) / dt (the unrounded rule of
+    /// [`crate::feasibility`]): a schedule that `schedule` found feasible is never refused.
+    pub fn first_too_fast(&self, servo: &ServoSpec) -> Option<(usize, ServoId, f64, f64)> {
+        let ceiling = crate::feasibility::usable_ceiling_units(servo);
+        for (k, w) in self.steps.windows(2).enumerate() {
+            for (j, id) in self.servo_ids.iter().enumerate() {
+                let dp = (f64::from(w[1][j].0.get()) - f64::from(w[0][j].0.get())).abs();
+                let need = SPEED_UNITS_PER_TICK_PER_S * (dp - 1.0).max(0.0) / self.step_s;
+                if need > ceiling {
+                    return Some((k + 1, *id, need, ceiling));
+                }
+            }
+        }
+        None
     }
 
     /// Refuses a goal outside a servo's [CW, CCW] angle limits and a Moving Speed of 0 (which

@@ -44,8 +44,8 @@ pub enum SpeedCommand {
     NoSpeedControl,
 }
 
-/// Largest steps per cycle K.
-pub const MAX_STEPS_PER_CYCLE: usize = 10_000;
+/// Largest steps per cycle K (the design's `servos.steps_per_cycle` allows the same).
+pub const MAX_STEPS_PER_CYCLE: usize = polyroll_model::config::MAX_STEPS_PER_CYCLE;
 /// Largest number of cycles C.
 pub const MAX_CYCLES: usize = 100_000;
 /// Largest K x C: the steps a schedule holds.

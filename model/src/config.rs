@@ -401,6 +401,16 @@ fn default_duration() -> f64 {
 /// The trajectory's default sample rate, in Hz.
 pub const DEFAULT_SAMPLE_RATE: f64 = 100.0;
 
+/// The allowed edge lengths l of a frame, m (`frame.edge_length`, `geometry --edge`).
+pub const EDGE_LENGTH_RANGE_M: (f64, f64) = (1e-6, 10.0);
+
+/// The largest pulley radius at the string, m (`servos.pulley_radius`, `--pulley-radius`).
+pub const MAX_PULLEY_RADIUS_M: f64 = 0.5;
+
+/// The most poses a drive cycle of a servo schedule takes (`servos.steps_per_cycle`,
+/// `--steps-per-cycle`): a schedule of the hardware crate's most steps then holds about 30 MB.
+pub const MAX_STEPS_PER_CYCLE: usize = 10_000;
+
 fn default_rate() -> f64 {
     DEFAULT_SAMPLE_RATE
 }
@@ -533,7 +543,8 @@ impl Config {
                 f.shape
             )));
         }
-        check_range("frame.edge_length", f.edge_length, 1e-6, 10.0, "m")?;
+        let (lo, hi) = EDGE_LENGTH_RANGE_M;
+        check_range("frame.edge_length", f.edge_length, lo, hi, "m")?;
         match &f.mass {
             MassValue::Kg(m) => {
                 check_range("frame.mass", *m, 1e-9, 1000.0, "kg")?;
@@ -718,15 +729,19 @@ impl Config {
             // (The voltage's range is the servo's: the hardware crate checks it.)
             check_range("servos.voltage", sv.voltage, 0.0, 24.0, "V")?;
             if let Some(r) = sv.pulley_radius {
-                if !(r > 0.0 && r <= 0.5) {
-                    return Err(ModelError::range("servos.pulley_radius", r, "(0, 0.5] m"));
+                if !(r > 0.0 && r <= MAX_PULLEY_RADIUS_M) {
+                    return Err(ModelError::range(
+                        "servos.pulley_radius",
+                        r,
+                        format!("(0, {MAX_PULLEY_RADIUS_M}] m"),
+                    ));
                 }
             }
-            if !(2..=64).contains(&sv.steps_per_cycle) {
+            if !(2..=MAX_STEPS_PER_CYCLE).contains(&sv.steps_per_cycle) {
                 return Err(ModelError::range(
                     "servos.steps_per_cycle",
                     sv.steps_per_cycle,
-                    "2..=64",
+                    format!("2..={MAX_STEPS_PER_CYCLE}"),
                 ));
             }
         }

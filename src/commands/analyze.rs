@@ -19,7 +19,12 @@ pub struct AnalyzeArgs {
     pub faithful: bool,
     /// The 12 genes (each in [0, 1]) of `rolling_check_general` with `find_vars`:
     /// mf, mm, pox, poy, l, n, r1, r2, rm, mu, phi, omega.
-    #[arg(long, value_name = "G1,...,G12", value_delimiter = ',')]
+    #[arg(
+        long,
+        value_name = "G1,...,G12",
+        value_delimiter = ',',
+        allow_hyphen_values = true
+    )]
     pub seed_genes: Option<Vec<f64>>,
     /// Print one JSON object.
     #[arg(long)]
@@ -35,10 +40,25 @@ pub fn run(args: &AnalyzeArgs) -> anyhow::Result<ExitCode> {
         super::output::check_dir("--out", dir)?;
     }
     if let Some(genes) = &args.seed_genes {
-        let genes: [f64; 12] = genes
-            .as_slice()
-            .try_into()
-            .context("--seed-genes takes exactly 12 values")?;
+        // The genes are the whole design of `rolling_check_general` (always the faithful
+        // listing): a configuration given beside them would be ignored.
+        if args.source.is_given() {
+            anyhow::bail!(
+                "--seed-genes is the whole design: --config, --preset and --set do not apply"
+            );
+        }
+        if args.faithful {
+            anyhow::bail!(
+                "--seed-genes runs the faithful listing already: --faithful does not apply"
+            );
+        }
+        let genes: [f64; 12] = genes.as_slice().try_into().map_err(|_| {
+            anyhow::anyhow!(
+                "--seed-genes takes exactly 12 values (mf, mm, pox, poy, l, n, r1, r2, rm, mu, \
+                 phi, omega), {} given",
+                genes.len()
+            )
+        })?;
         for (i, g) in genes.iter().enumerate() {
             if !(0.0..=1.0).contains(g) {
                 anyhow::bail!(

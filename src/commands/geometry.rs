@@ -42,6 +42,14 @@ pub struct GeometryArgs {
 /// Runs the command.
 pub fn run(args: &GeometryArgs) -> anyhow::Result<ExitCode> {
     let shape = parse_shape(args).map_err(flag_error)?;
+    let (lo, hi) = polyroll_model::config::EDGE_LENGTH_RANGE_M;
+    if !(args.edge >= lo && args.edge <= hi) {
+        return Err(flag_error(ModelError::range(
+            "frame.edge_length",
+            format!("{:?}", args.edge),
+            format!("[{lo:e}, {hi}] m"),
+        )));
+    }
     let geometry = FrameGeometry::new(&shape, args.edge).map_err(flag_error)?;
     let report = rows(&geometry);
     if args.json {

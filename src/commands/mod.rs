@@ -16,3 +16,4 @@ pub mod simulate;
 pub mod source;
 pub mod sweep;
 pub mod validate;
+pub mod workers;

@@ -35,7 +35,7 @@ pub enum MethodName {
     Cmaes,
     /// Nelder-Mead, bounded.
     NelderMead,
-    /// A GA, then local search from its best.
+    /// The GA for two thirds of the budget, then Nelder-Mead from its best.
     Hybrid,
     /// The report's shrinking 4-value grid: every combination of 4 values per gene, then each
     /// range shrinks to 2/3 (best value in the middle) or 1/3 (at an edge); 4^d evaluations a
@@ -130,9 +130,7 @@ fn load_design(request: &RunRequest) -> Result<polyroll_model::Config, String> {
 
 /// Runs the command.
 pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
-    if given.threads == Some(0) {
-        bail!("--threads = 0 is out of range: allowed [1, 1024]");
-    }
+    super::workers::check(given.threads)?;
     if !given.resume {
         super::output::check_dir("--out", &given.out)?;
     }
@@ -147,11 +145,7 @@ pub fn run(given: &OptimizeArgs) -> anyhow::Result<ExitCode> {
     } = OpenRun::open(&given.request(), &given.out, given.resume, load_design)?;
     let objective = problem.objective();
     let args = given;
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        pool = pool.num_threads(t);
-    }
-    let pool = pool.build().context("starting the worker threads")?;
+    let pool = super::workers::pool(args.threads)?;
     let bar = (!args.quiet && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(1000);
         b.set_style(
@@ -252,11 +246,7 @@ fn hardware_sweep(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
     let variants = prototype_variants(stiffness, mass.mass)?;
     let settings = polyroll_optimize::RunSettings::new(request.seed(), request.budget());
     let method = request.method()?;
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        pool = pool.num_threads(t);
-    }
-    let pool = pool.build().context("starting the worker threads")?;
+    let pool = super::workers::pool(args.threads)?;
     let quiet = args.quiet;
     let rows = pool.install(|| {
         sweep(&base, &variants, &method, &settings, |i, r| {

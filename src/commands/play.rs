@@ -43,6 +43,25 @@ pub struct PlayArgs {
 
 fn playlist(args: &PlayArgs) -> anyhow::Result<Playlist> {
     if let Some(file) = &args.schedule {
+        // The CSV fixes the servos, their IDs and the steps: the flags that cut a schedule from
+        // a design have nothing to act on (the servo, its supply and derating still say which
+        // speeds it reaches, for the check below).
+        let s = &args.shape;
+        for (given, flag) in [
+            (s.servos.is_some(), "--servos"),
+            (s.ids.is_some(), "--ids"),
+            (s.pulley_radius.is_some(), "--pulley-radius"),
+            (s.steps_per_cycle.is_some(), "--steps-per-cycle"),
+            (s.exit_radius.is_some(), "--exit-radius"),
+            (s.no_speed_control, "--no-speed-control"),
+        ] {
+            if given {
+                bail!(
+                    "{flag} does not apply to --schedule (the CSV gives the servos, their IDs and \
+                     every step)"
+                );
+            }
+        }
         let text =
             std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
         let csv = parse_schedule_csv(&text).with_context(|| file.display().to_string())?;
@@ -55,7 +74,29 @@ fn playlist(args: &PlayArgs) -> anyhow::Result<Playlist> {
                     args.shape.cycles
                 )
             })?;
-        return Playlist::from_csv(&csv, cycles).map_err(anyhow::Error::msg);
+        let list = Playlist::from_csv(&csv, cycles).map_err(anyhow::Error::msg)?;
+        let name = s.servo.clone().unwrap_or_else(|| "ax12".into());
+        let servo = polyroll_hardware::ServoSpec::named(&name)
+            .and_then(|v| {
+                v.with_supply_voltage(
+                    s.voltage
+                        .unwrap_or(polyroll_hardware::ServoSpec::RECOMMENDED_SUPPLY_VOLTAGE_V),
+                )
+            })
+            .and_then(|v| v.with_load_derating(s.load_derating))
+            .context("the servo of --schedule's check (--servo, --voltage, --load-derating)")?;
+        if let Some((step, id, need, ceiling)) = list.first_too_fast(&servo)
+            && !args.allow_infeasible
+        {
+            bail!(
+                "--schedule: step {step}, servo {id} needs {need:.0} speed units, above the \
+                 {ceiling:.0} that {name} reaches at {} V (--servo and --voltage name the servo \
+                 the CSV was cut for): the schedule is infeasible for the servos; give \
+                 --allow-infeasible to play it anyway",
+                servo.supply_voltage_v()
+            );
+        }
+        return Ok(list);
     }
     let built = build(&args.source, &args.shape, false)?;
     if !built.report.feasible && !args.allow_infeasible {

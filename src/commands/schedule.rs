@@ -166,7 +166,31 @@ pub fn build(
         no_speed_control: shape.no_speed_control,
         closed_loop,
     };
-    Ok(schedule_design(&config, &request)?)
+    schedule_design(&config, &request).map_err(|e| flag_error(e, shape))
+}
+
+/// Prefixes an error of the schedule's request with the command-line flag its field came
+/// from, when that flag was given (else the value is the design's, and the field name says
+/// so).
+fn flag_error(e: polyroll_hardware::HardwareError, shape: &ScheduleShape) -> anyhow::Error {
+    use polyroll_hardware::HardwareError as E;
+    let field = match &e {
+        E::OutOfRange { field, .. } | E::InvalidValue { field, .. } => field.as_str(),
+        _ => "",
+    };
+    let flag = match field {
+        "pulley_radius_m" if shape.pulley_radius.is_some() => Some("--pulley-radius"),
+        "supply_voltage_v" if shape.voltage.is_some() => Some("--voltage"),
+        "steps_per_cycle" if shape.steps_per_cycle.is_some() => Some("--steps-per-cycle"),
+        "exit_radius_m" if shape.exit_radius.is_some() => Some("--exit-radius"),
+        "load_derating" => Some("--load-derating"),
+        "cycles" => Some("--cycles"),
+        _ => None,
+    };
+    match flag {
+        Some(f) => anyhow::anyhow!("{f}: {e}"),
+        None => anyhow::anyhow!(e),
+    }
 }
 
 /// Runs the command.

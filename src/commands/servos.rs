@@ -228,6 +228,23 @@ fn set(args: &SetArgs) -> anyhow::Result<ExitCode> {
         Some("off") => Some(0u8),
         Some(other) => bail!("--torque {other:?}: allowed on, off"),
     };
+    if [
+        args.compliance_slope,
+        args.compliance_margin,
+        args.punch,
+        args.torque_limit,
+        args.moving_speed,
+        args.goal,
+    ]
+    .iter()
+    .all(Option::is_none)
+        && torque.is_none()
+    {
+        bail!(
+            "servos set: nothing to write; give at least one of --compliance-slope, \
+             --compliance-margin, --punch, --torque-limit, --moving-speed, --torque, --goal"
+        );
+    }
     let mut bus = args.port.open()?;
     for id in ids {
         let info = bus.identify(id)?;

@@ -37,20 +37,52 @@ fn step(text: &str) -> Result<f64, String> {
         .ok_or_else(|| format!("{text:?} is not a number or a fraction like 1/60"))
 }
 
+/// A number as a TOML value, so that the configuration's own range check reports it (NaN
+/// and infinities in TOML's spelling; finite values in Rust's, which always has a '.' or an
+/// exponent and reads back exactly).
+fn toml_number(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf" } else { "-inf" }.into()
+    } else {
+        format!("{v:?}")
+    }
+}
+
+/// Whether two paths name the same place, as written (`run` and `run/` and `./run`).
+fn same_path(a: &std::path::Path, b: &std::path::Path) -> bool {
+    let norm = |p: &std::path::Path| {
+        p.components()
+            .filter(|c| !matches!(c, std::path::Component::CurDir))
+            .collect::<std::path::PathBuf>()
+    };
+    norm(a) == norm(b)
+}
+
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     if let Some(dir) = &args.out {
         super::output::check_dir("--out", dir)?;
     }
     if let Some(file) = &args.replay {
-        super::output::check_file("--replay", file)?;
+        // A replay inside the --out folder that this run creates: that folder was checked.
+        let in_new_out = args
+            .out
+            .as_ref()
+            .is_some_and(|dir| !dir.exists() && file.parent().is_some_and(|p| same_path(p, dir)));
+        if !in_new_out {
+            super::output::check_file("--replay", file)?;
+        }
     }
     let mut source = args.source.clone();
     if let Some(dt) = args.dt {
-        source.overrides.push(format!("sim.dt={dt:?}"));
+        source.overrides.push(format!("sim.dt={}", toml_number(dt)));
     }
     if let Some(d) = args.duration {
-        source.overrides.push(format!("sim.duration={d}"));
+        source
+            .overrides
+            .push(format!("sim.duration={}", toml_number(d)));
     }
     if let Some(w) = args.max_wall_seconds
         && !(w > 0.0 && w <= 1e6)
@@ -68,6 +100,15 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
              sampled every step instead",
             config.sim.sample_rate,
             1.0 / config.sim.dt
+        );
+    }
+    if (args.out.is_some() || args.replay.is_some())
+        && config.sim.sample_rate * config.sim.duration < 1.0
+    {
+        eprintln!(
+            "warning: sim.sample_rate = {} Hz takes no trajectory sample in sim.duration = {} s \
+             (the first is at 1 / sim.sample_rate)",
+            config.sim.sample_rate, config.sim.duration
         );
     }
     tracing::info!(
@@ -144,9 +185,13 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     if args.json {
         println!("{}", serde_json::to_string_pretty(s)?);
     } else {
+        // (The simulated time summed step by step, shown to 1 ns: 2 s, not 1.9999999999999978 s.)
         println!(
             "{} s at h = {} s ({} steps, {:.2} s wall)",
-            s.duration_s, s.dt, s.steps, s.wall_time_s
+            (s.duration_s * 1e9).round() / 1e9,
+            s.dt,
+            s.steps,
+            s.wall_time_s
         );
         println!(
             "  displacement [{:+.3}, {:+.3}, {:+.3}] m, roll {:+.2} rad, rotation {:.2} rad",

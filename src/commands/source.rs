@@ -19,6 +19,11 @@ pub struct ConfigSource {
 }
 
 impl ConfigSource {
+    /// Whether any of --config, --preset or --set was given.
+    pub fn is_given(&self) -> bool {
+        self.config.is_some() || self.preset.is_some() || !self.overrides.is_empty()
+    }
+
     /// Loads and validates the configuration.
     pub fn load(&self) -> anyhow::Result<Config> {
         polyroll_model::source::load(

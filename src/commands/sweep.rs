@@ -58,14 +58,7 @@ pub fn run_grid(
             .extend(p.iter().map(|(k, v)| format!("{k}={v}")));
         s.load().map_err(|e| format!("{e:#}"))
     };
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = threads {
-        if t == 0 {
-            bail!("--threads = 0 is out of range: allowed [1, 1024]");
-        }
-        pool = pool.num_threads(t);
-    }
-    let pool = pool.build().context("starting the worker threads")?;
+    let pool = super::workers::pool(threads)?;
     let total: usize = axes.iter().map(|a| a.n).product();
     let bar = (!quiet && std::io::stderr().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(total as u64);
