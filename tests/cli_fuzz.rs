@@ -713,6 +713,15 @@ fn command_cases(scratch: &str) -> Vec<Case> {
             &["servos", "set", "--port", "/dev/null", "--ids", "1"],
             "nothing to write",
         ),
+        case(
+            &[
+                "schedule",
+                "--preset",
+                "octagon-rolling",
+                "--no-closed-loop",
+            ],
+            "--pulley-radius",
+        ),
         case(&["demo", "--out", "/proc/x"], "--out"),
         case(&["frobnicate"], "frobnicate"),
         case(&["simulate", "--no-such-flag"], "--no-such-flag"),

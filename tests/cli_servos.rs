@@ -384,3 +384,34 @@ fn a_schedule_csv_is_checked_against_the_servo_it_plays_on() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--ids does not apply to --schedule"), "{err}");
 }
+
+/// A bus where no servo answers is an error, not "0 servos found" and exit 0; a play that
+/// stops before its first step (the servos do not answer) leaves no header-only log.
+#[test]
+fn no_servo_answering_is_an_error_and_leaves_no_log() {
+    let dir = scratch_dir("silent-bus");
+    let emu = Emulated::start("1..3", "", None);
+    let (code, _, err) = polyroll(&["servos", "scan", "--port", &emu.path, "--ids", "20..22"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no servo answered"), "{err}");
+    let log = dir.join("run.csv");
+    let (code, _, err) = polyroll(&[
+        "play",
+        "--port",
+        &emu.path,
+        "--preset",
+        "prototype-rolling",
+        "--ids",
+        "20..31",
+        "--cycles",
+        "1",
+        "--log",
+        &log.to_string_lossy(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(!log.exists(), "a header-only log was left: {err}");
+    let (code, out, err) = polyroll(&["servos", "scan", "--port", &emu.path, "--ids", "1..3"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("3 servos found"), "{out}");
+    emu.finish();
+}

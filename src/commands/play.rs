@@ -192,8 +192,20 @@ pub fn run(args: &PlayArgs) -> anyhow::Result<ExitCode> {
             }
             rows.push(row.clone());
         },
-    )
-    .map_err(anyhow::Error::msg)?;
+    );
+    let report = match report {
+        Ok(r) => r,
+        Err(e) => {
+            // A play that stopped before its first step leaves no header-only log behind.
+            if rows.is_empty()
+                && let Some(path) = &args.log
+            {
+                drop(log_writer);
+                let _ = std::fs::remove_file(path);
+            }
+            bail!(e);
+        }
+    };
     if let Some(w) = &mut log_writer {
         w.flush()?;
     }

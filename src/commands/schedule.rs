@@ -189,6 +189,12 @@ fn flag_error(e: polyroll_hardware::HardwareError, shape: &ScheduleShape) -> any
     };
     match flag {
         Some(f) => anyhow::anyhow!("{f}: {e}"),
+        // A string whose length changes by more than the servo's travel covers (the report's
+        // Eq. 13: 0.09 m per 1023 ticks), as a body-suspension design's would.
+        None if field.starts_with("string length of servo") => anyhow::anyhow!(
+            "{e}: the design's strings change length by more than the servos' travel; \
+             --pulley-radius R (or servos.pulley_radius) sets the travel to R x 300 deg"
+        ),
         None => anyhow::anyhow!(e),
     }
 }

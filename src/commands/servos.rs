@@ -50,7 +50,7 @@ impl PortArgs {
         let path = self
             .port
             .as_deref()
-            .context("--port DEV is required (or --dry-run for play)")?;
+            .context("--port DEV is required: the servos' serial port, e.g. /dev/ttyUSB0 (`play --dry-run` needs none)")?;
         let port = open_port(path, self.baud)?;
         Ok(Bus::new(
             port,
@@ -170,10 +170,20 @@ fn scan(args: &ScanArgs) -> anyhow::Result<ExitCode> {
     let ids = ids(&args.ids)?;
     let mut bus = args.port.open()?;
     let mut found = Vec::new();
-    for id in ids {
-        if bus.ping(id)? {
-            found.push(bus.identify(id)?);
+    for id in &ids {
+        if bus.ping(*id)? {
+            found.push(bus.identify(*id)?);
         }
+    }
+    if found.is_empty() {
+        bail!(
+            "no servo answered on {} at {} baud (IDs {}..={}): check the supply, the wiring \
+             and --baud",
+            args.port.port.as_deref().unwrap_or_default(),
+            args.port.baud,
+            ids.first().map_or(0, |i| i.get()),
+            ids.last().map_or(0, |i| i.get())
+        );
     }
     if args.json {
         let out = serde_json::json!({ "servos": found, "bus": {
