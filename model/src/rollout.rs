@@ -152,9 +152,16 @@ fn diverged(robot: &Robot, state: &polyroll_engine::State, dt: f64) -> Option<Mo
     ];
     let what = bodies.into_iter().flatten().find_map(|(id, name)| {
         let b = &state.bodies[id.0];
-        let (v, w) = (b.velocity.length(), b.angular_velocity.length());
-        (v > RUNAWAY_SPEED || w > RUNAWAY_SPIN)
-            .then(|| format!("the {name} moves at {v:.3e} m/s, turning at {w:.3e} rad/s"))
+        // Squares first: no square root on the step's path while nothing runs away.
+        let runs_away = b.velocity.length_squared() > RUNAWAY_SPEED * RUNAWAY_SPEED
+            || b.angular_velocity.length_squared() > RUNAWAY_SPIN * RUNAWAY_SPIN;
+        runs_away.then(|| {
+            format!(
+                "the {name} moves at {:.3e} m/s, turning at {:.3e} rad/s",
+                b.velocity.length(),
+                b.angular_velocity.length()
+            )
+        })
     })?;
     Some(ModelError::Diverged {
         time_s: state.time,
