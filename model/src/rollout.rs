@@ -145,29 +145,30 @@ const RUNAWAY_SPIN: f64 = 1e4;
 /// above the suspension's stability limit; the midpoint scheme usually reaches non-finite
 /// values first, the Euler scheme not always), with the stability limit when the step is near
 /// or above it.
-fn diverged(robot: &Robot, state: &polyroll_engine::State, dt: f64) -> Option<ModelError> {
-    let bodies = [
-        Some((robot.frame, "frame")),
-        robot.mass.map(|m| (m, "moving mass")),
-    ];
-    let what = bodies.into_iter().flatten().find_map(|(id, name)| {
-        let b = &state.bodies[id.0];
-        // Squares first: no square root on the step's path while nothing runs away.
-        let runs_away = b.velocity.length_squared() > RUNAWAY_SPEED * RUNAWAY_SPEED
-            || b.angular_velocity.length_squared() > RUNAWAY_SPIN * RUNAWAY_SPIN;
-        runs_away.then(|| {
-            format!(
-                "the {name} moves at {:.3e} m/s, turning at {:.3e} rad/s",
-                b.velocity.length(),
-                b.angular_velocity.length()
-            )
-        })
-    })?;
-    Some(ModelError::Diverged {
+#[cold]
+#[inline(never)]
+fn diverged(robot: &Robot, state: &polyroll_engine::State, dt: f64) -> ModelError {
+    let (id, name) = if runs_away(&state.bodies[robot.frame.0]) {
+        (robot.frame, "frame")
+    } else {
+        (robot.mass.unwrap_or(robot.frame), "moving mass")
+    };
+    let b = &state.bodies[id.0];
+    ModelError::Diverged {
         time_s: state.time,
-        what,
+        what: format!(
+            "the {name} moves at {:.3e} m/s, turning at {:.3e} rad/s",
+            b.velocity.length(),
+            b.angular_velocity.length()
+        ),
         hint: stability_hint(robot, dt),
-    })
+    }
+}
+
+/// Whether a body moves or turns faster than [`RUNAWAY_SPEED`] or [`RUNAWAY_SPIN`].
+fn runs_away(b: &polyroll_engine::BodyState) -> bool {
+    b.velocity.length_squared() > RUNAWAY_SPEED * RUNAWAY_SPEED
+        || b.angular_velocity.length_squared() > RUNAWAY_SPIN * RUNAWAY_SPIN
 }
 
 /// The suspension's stability limit beside the step `dt` (s), when the step is above half of
@@ -223,8 +224,22 @@ pub fn run_watched(
     let mut ledger = LedgerAccount::new(robot, &world);
     let start = std::time::Instant::now();
     let mut last_report = 0.0;
+    // A state that runs away grows exponentially: looked for with the wall clock, every 256
+    // steps (it overflows to a non-finite value, which the engine reports, or is caught at the
+    // next look), and at the end, at no cost to the step.
+    let check = |world: &World| {
+        let s = world.state();
+        let away = runs_away(&s.bodies[robot.frame.0])
+            || robot.mass.is_some_and(|m| runs_away(&s.bodies[m.0]));
+        if away {
+            Err(diverged(robot, s, dt))
+        } else {
+            Ok(())
+        }
+    };
     for k in 0..steps {
         if k % 256 == 255 {
+            check(&world)?;
             let wall = start.elapsed().as_secs_f64();
             let done = (k + 1) as f64 / steps as f64;
             if let Some(budget) = watch.max_wall_s
@@ -260,9 +275,6 @@ pub fn run_watched(
                 });
             }
         };
-        if let Some(e) = diverged(robot, world.state(), dt) {
-            return Err(e);
-        }
         metrics.record(robot, world.state(), dt, &stats);
         ledger.record(&stats);
         if record && (k + 1) % every == 0 {
@@ -293,6 +305,7 @@ pub fn run_watched(
             });
         }
     }
+    check(&world)?;
     let wall = start.elapsed().as_secs_f64();
     let summary = metrics.finish(robot, world.state(), dt, wall);
     Ok(Rollout {
