@@ -141,20 +141,21 @@ pub fn run_with(
 const RUNAWAY_SPEED: f64 = 1e3;
 const RUNAWAY_SPIN: f64 = 1e4;
 
-/// The error of a state that ran away (a finite state blows up exponentially when the step is
-/// above the suspension's stability limit; the midpoint scheme usually reaches non-finite
-/// values first, the Euler scheme not always), with the stability limit when the step is near
-/// or above it.
-#[cold]
-#[inline(never)]
-fn diverged(robot: &Robot, state: &polyroll_engine::State, dt: f64) -> ModelError {
-    let (id, name) = if runs_away(&state.bodies[robot.frame.0]) {
-        (robot.frame, "frame")
-    } else {
-        (robot.mass.unwrap_or(robot.frame), "moving mass")
-    };
-    let b = &state.bodies[id.0];
-    ModelError::Diverged {
+/// The error of a state that ran away, if it did (a finite state blows up exponentially when
+/// the step is above the suspension's stability limit; the midpoint scheme usually reaches
+/// non-finite values first, the Euler scheme not always), with the stability limit when the
+/// step is near or above it.
+fn diverged(robot: &Robot, state: &polyroll_engine::State, dt: f64) -> Option<ModelError> {
+    let bodies = [
+        Some((robot.frame, "frame")),
+        robot.mass.map(|m| (m, "moving mass")),
+    ];
+    let (b, name) = bodies
+        .into_iter()
+        .flatten()
+        .map(|(id, name)| (&state.bodies[id.0], name))
+        .find(|(b, _)| runs_away(b))?;
+    Some(ModelError::Diverged {
         time_s: state.time,
         what: format!(
             "the {name} moves at {:.3e} m/s, turning at {:.3e} rad/s",
@@ -162,7 +163,7 @@ fn diverged(robot: &Robot, state: &polyroll_engine::State, dt: f64) -> ModelErro
             b.angular_velocity.length()
         ),
         hint: stability_hint(robot, dt),
-    }
+    })
 }
 
 /// Whether a body moves or turns faster than [`RUNAWAY_SPEED`] or [`RUNAWAY_SPIN`].
@@ -227,16 +228,7 @@ pub fn run_watched(
     // A state that runs away grows exponentially: looked for with the wall clock, every 256
     // steps (it overflows to a non-finite value, which the engine reports, or is caught at the
     // next look), and at the end, at no cost to the step.
-    let check = |world: &World| {
-        let s = world.state();
-        let away = runs_away(&s.bodies[robot.frame.0])
-            || robot.mass.is_some_and(|m| runs_away(&s.bodies[m.0]));
-        if away {
-            Err(diverged(robot, s, dt))
-        } else {
-            Ok(())
-        }
-    };
+    let check = |world: &World| diverged(robot, world.state(), dt).map_or(Ok(()), Err);
     for k in 0..steps {
         if k % 256 == 255 {
             check(&world)?;
