@@ -132,6 +132,15 @@ impl Spring {
 pub trait ForceCallback: Send + Sync {
     /// Add forces at time `t` (s, the start of the step) for the state `state`.
     fn apply(&self, t: f64, state: &State, wrenches: &mut [Wrench]);
+
+    /// [`ForceCallback::apply`], returning a non-negative figure of this evaluation that the
+    /// world keeps the largest of ([`crate::StepStats::applied_peak`]): for a suspension, its
+    /// largest single spring force, N, so that a rollout learns it from the forces it applied
+    /// instead of evaluating them again. The world calls this one; 0 unless overridden.
+    fn apply_and_report(&self, t: f64, state: &State, wrenches: &mut [Wrench]) -> f64 {
+        self.apply(t, state, wrenches);
+        0.0
+    }
 }
 
 impl<F> ForceCallback for F

@@ -78,6 +78,11 @@ pub struct StepStats {
     pub impact_work: f64,
     /// Work of the force callbacks' wrenches on the bodies in this step, J.
     pub applied_work: f64,
+    /// The largest figure the force callbacks reported
+    /// ([`crate::ForceCallback::apply_and_report`]) at the force evaluations of the step's
+    /// sub-steps that were kept (a localisation's abandoned trials left out): the model's
+    /// suspension reports its largest spring or string force, N.
+    pub applied_peak: f64,
     /// Kinetic energy just before and just after the last localised impact of the step, J
     /// (zero without one): for a body turning about an edge, w+/w- = sqrt(after / before).
     pub impact_kinetic: [f64; 2],
@@ -147,6 +152,8 @@ impl Energy {
 pub struct Workspace {
     wrenches: Vec<Wrench>,
     applied: Vec<Wrench>,
+    /// The largest figure the callbacks reported at the last force evaluation.
+    applied_peak: f64,
     inv_inertia_world: Vec<DMat3>,
     inv_mass: Vec<f64>,
     positions: Vec<DVec3>,
@@ -201,7 +208,7 @@ pub struct World {
     workspace: Workspace,
     stats: StepStats,
     step_impulse: f64,
-    sub_start_works: [f64; 3],
+    sub_start_works: [f64; 4],
     /// While localising an impact: leave `workspace.closing` out of the contacts.
     excluding: bool,
     /// The length h of the step being taken, s.
@@ -332,7 +339,7 @@ impl World {
             workspace: ws,
             stats: StepStats::default(),
             step_impulse: 0.0,
-            sub_start_works: [0.0; 3],
+            sub_start_works: [0.0; 4],
             excluding: false,
             step_length: 0.0,
             audit: false,
@@ -685,8 +692,10 @@ impl World {
                 ws.wrenches[b.0].add_at(-f, arm_b);
             }
         }
+        ws.applied_peak = 0.0;
         for cb in &model.callbacks {
-            cb.apply(t, &self.state, &mut ws.applied);
+            let peak = cb.apply_and_report(t, &self.state, &mut ws.applied);
+            ws.applied_peak = ws.applied_peak.max(peak);
         }
         for (i, (b, st)) in model.bodies.iter().zip(&self.state.bodies).enumerate() {
             let ap = ws.applied[i];
@@ -859,6 +868,10 @@ impl World {
         }
         self.stats.contact_work += contact_work;
         self.stats.applied_work += applied_work;
+        // An impact's kick (s = 0) applies no force: the last evaluation is not its own.
+        if s > 0.0 {
+            self.stats.applied_peak = self.stats.applied_peak.max(ws.applied_peak);
+        }
         for (i, (b, st)) in model
             .bodies
             .iter()
@@ -1143,11 +1156,12 @@ impl World {
     }
 
     /// (contact work, applied work, normal impulse) of the step so far.
-    fn works(&self) -> [f64; 3] {
+    fn works(&self) -> [f64; 4] {
         [
             self.stats.contact_work,
             self.stats.applied_work,
             self.step_impulse,
+            self.stats.applied_peak,
         ]
     }
 
@@ -1158,6 +1172,7 @@ impl World {
             self.stats.contact_work,
             self.stats.applied_work,
             self.step_impulse,
+            self.stats.applied_peak,
         ] = self.sub_start_works;
     }
 

@@ -27,7 +27,7 @@
 
 use std::sync::Arc;
 
-use polyroll_model::engine::{ModelBuilder, PairKind, State, Wrench};
+use polyroll_model::engine::{ModelBuilder, PairKind};
 use polyroll_model::rollout;
 use polyroll_model::suspension::{StringLengths, StringSchedule, Suspension};
 use polyroll_model::{Robot, Summary};
@@ -184,10 +184,7 @@ pub fn robot_with_string_lengths(
         }
         .map_err(engine_err)?;
     }
-    let callback = drive.clone();
-    builder.add_callback(Arc::new(move |t: f64, s: &State, w: &mut [Wrench]| {
-        callback.apply(t, s, w)
-    }));
+    builder.add_callback(Arc::new(drive.clone()));
     let (model, state) = builder.build();
     Ok(Robot {
         drive: Some(drive),

@@ -64,7 +64,8 @@ pub struct Summary {
     pub max_mass_excursion_m: f64,
     /// False if the moving mass ever left the space inside the frame.
     pub mass_contained: bool,
-    /// Largest spring (or string) force, N.
+    /// Largest spring (or string) force the steps applied, N (at each sub-step's force
+    /// evaluation: the midpoint, or the start under the Euler scheme).
     pub max_spring_force_n: f64,
     /// The report's Eq. 12 as its C++ listing computes it (1 for l), with the exact roll angle
     /// for its theta_y.
@@ -296,10 +297,10 @@ impl Metrics {
             if !inside {
                 self.contained = false;
             }
-            if let Some(d) = &robot.drive {
-                self.max_force = self.max_force.max(d.forces(state.time, state).3);
-            }
         }
+        // The suspension's largest force as the step applied it (at its sub-steps' midpoints),
+        // reported by its force callback: not evaluated a second time here.
+        self.max_force = self.max_force.max(stats.applied_peak);
     }
 
     /// The roll angle accumulated so far, rad.

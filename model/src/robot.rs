@@ -293,10 +293,7 @@ impl Robot {
                 mass: mass.0,
                 face_reference,
             };
-            let cb = dr.clone();
-            b.add_callback(Arc::new(
-                move |t: f64, s: &State, w: &mut [polyroll_engine::Wrench]| cb.apply(t, s, w),
-            ));
+            b.add_callback(Arc::new(dr.clone()));
             drive = Some(dr);
             moving_mass = Some((m.mass, m.radius));
             mass_id = Some(mass);

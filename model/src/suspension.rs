@@ -524,12 +524,14 @@ impl Drive {
         faces.rotations[self.bottom_face(frame_orientation)]
     }
 
-    /// Adds the suspension's wrenches for time `t` to `wrenches` (an engine force callback).
-    pub fn apply(&self, t: f64, state: &State, wrenches: &mut [Wrench]) {
-        let (on_mass, on_frame, torque, _, _) = self.forces(t, state);
+    /// Adds the suspension's wrenches for time `t` to `wrenches` (an engine force callback)
+    /// and returns its largest single spring or string force, N.
+    pub fn apply(&self, t: f64, state: &State, wrenches: &mut [Wrench]) -> f64 {
+        let (on_mass, on_frame, torque, largest, _) = self.forces(t, state);
         wrenches[self.mass].force += on_mass;
         wrenches[self.frame].force += on_frame;
         wrenches[self.frame].torque += torque;
+        largest
     }
 
     /// Position of the drive's rest point (or string-drive target) at time t, world, m.
@@ -544,5 +546,17 @@ impl Drive {
         let (o, _) = self.drive_orientation(t, f, rotates);
         // (x_f + O p0) + O q(t): with O the identity, exactly x_f + p0 + q(t) as summed before.
         (f.position + o * self.centre) + o * self.ellipse.offset(t)
+    }
+}
+
+/// The suspension as the engine's force callback: it reports its largest spring or string
+/// force, which the rollout's metrics keep ([`polyroll_engine::StepStats::applied_peak`]).
+impl polyroll_engine::ForceCallback for Drive {
+    fn apply(&self, t: f64, state: &State, wrenches: &mut [Wrench]) {
+        Drive::apply(self, t, state, wrenches);
+    }
+
+    fn apply_and_report(&self, t: f64, state: &State, wrenches: &mut [Wrench]) -> f64 {
+        Drive::apply(self, t, state, wrenches)
     }
 }

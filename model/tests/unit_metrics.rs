@@ -352,9 +352,6 @@ r1 = 0.0
 /// - c = (0.125, 0, 0) in the world with the frame yawed 45 deg: in frame coordinates
 ///   (0.0884, -0.0884, 0), 0.0116 m inside both side faces (in), though 0.025 m through the face
 ///   it would cross unturned.
-///
-/// The seed spring (k = 200 N/m, rest point at the centroid before the drive starts) pulls with
-/// 200 N/m * 0.09 sqrt 3 m, the largest spring force.
 #[test]
 fn mass_containment_ball_and_sphere_in_polyhedron() {
     let build = |suspension: &str| {
@@ -395,11 +392,6 @@ r1 = 0.0
     assert!(!s.mass_contained);
     assert_eq!(s.fitness, -20.0);
     close("excursion", s.max_mass_excursion_m, 0.09 * 3f64.sqrt());
-    close(
-        "spring force",
-        s.max_spring_force_n,
-        200.0 * 0.09 * 3f64.sqrt(),
-    );
     assert!(place(&seed, 0.0, DVec3::new(0.0999, 0.0, 0.0)).mass_contained);
     assert!(!place(&seed, 0.0, DVec3::new(0.1005, 0.0, 0.0)).mass_contained);
 

@@ -236,3 +236,49 @@ fn a_step_above_the_stability_limit_is_an_error_naming_it() {
     let err = rollout::run(&none, false).unwrap_err().to_string();
     assert!(err.contains("half a step"), "{err}");
 }
+
+/// The largest spring force is the one the steps applied. A cube (l = 0.3 m, 1 kg) rests on its
+/// face with the seed spring (k = 200 N/m) holding a 1 kg mass at its still rest point
+/// (r1 = r2 = 0); the mass starts A = 3 cm below its equilibrium, g m / k under the rest point,
+/// so it oscillates vertically, x(t) = -A cos(w t), w = sqrt(k / m), and the spring pulls with
+/// m g + k A cos(w t) (the frame stays down: the spring's pull on it never turns upward,
+/// m g > k A). Its largest force is m g + k A = 15.81 N. The steps sample it at their
+/// midpoints, within k A (1 - cos(w h / 2)) <= k A (w h)^2 / 8 of a peak, and the midpoint
+/// scheme's phase and amplitude errors are O((w h)^2) too: within k A (w h)^2 of the peak at
+/// h = 1 ms and at 1/60 s (w h = 0.014 and 0.24), and never above it by more than that.
+#[test]
+fn largest_spring_force_is_the_applied_one() {
+    let text = r#"
+[frame]
+shape = "cube"
+edge_length = 0.3
+mass = 1.0
+[mass]
+mass = 1.0
+radius = 0.05
+stiffness = 200.0
+suspension = "seed"
+[drive]
+omega = 10.0
+r1 = 0.0
+r2 = 0.0
+[sim]
+duration = 2.0
+"#;
+    let (m, k, a) = (1.0, 200.0, 0.03);
+    let w = (k / m as f64).sqrt();
+    for h in [0.001, 1.0 / 60.0] {
+        let config = from_toml_str(text, &[format!("sim.dt={h}")]).unwrap();
+        let mut r = Robot::build(&config).unwrap();
+        let mass = r.mass.unwrap().0;
+        r.state.bodies[mass].position.z -= a;
+        let s = rollout::run(&r, false).unwrap().summary;
+        let peak = m * STANDARD_GRAVITY + k * a;
+        let tol = k * a * (w * h).powi(2);
+        assert!(
+            (s.max_spring_force_n - peak).abs() <= tol,
+            "h = {h}: largest spring force {} N, closed form {peak} N (tolerance {tol} N)",
+            s.max_spring_force_n
+        );
+    }
+}
