@@ -233,11 +233,12 @@ impl FaceReference {
     }
 }
 
-/// A taut string of the strings suspension at one instant.
+/// A taut string of the strings suspension at one instant, in the frame's axes (the sums over
+/// the strings are turned to the world once, not each string's vectors).
 struct TautString {
-    /// Its anchor relative to the frame's centre of mass, world axes, m: the torque's arm.
-    anchor_arm: DVec3,
-    /// Unit direction from the mass's exit point to the anchor, world.
+    /// Its anchor A_i relative to the frame's centre of mass, frame axes, m: the torque's arm.
+    anchor: DVec3,
+    /// Unit direction from the mass's exit point to the anchor, frame axes.
     direction: DVec3,
     /// Stretch of its spring, m (> 0).
     stretch: f64,
@@ -270,7 +271,6 @@ impl Drive {
     pub fn forces(&self, t: f64, state: &State) -> (DVec3, DVec3, DVec3, f64, f64) {
         let f = &state.bodies[self.frame];
         let m = &state.bodies[self.mass];
-        let (q, qd) = self.ellipse.offset_and_velocity(t);
         match &self.suspension {
             Suspension::Spring {
                 stiffness,
@@ -278,6 +278,7 @@ impl Drive {
                 rotates_with_frame,
                 arm_includes_ellipse,
             } => {
+                let (q, qd) = self.ellipse.offset_and_velocity(t);
                 let (o, turns_with_frame) = self.drive_orientation(t, f, *rotates_with_frame);
                 let local = self.centre + q;
                 let rest = f.position + o * local;
@@ -308,15 +309,19 @@ impl Drive {
                 )
             }
             Suspension::Strings { .. } => {
+                // Summed in the frame's axes, F_l = sum T_i e_i and tau_l = sum A_i x (-T_i e_i),
+                // then turned to the world once: F = R F_l, tau = R tau_l.
                 let (mut on_mass, mut torque, mut max_t) = (DVec3::ZERO, DVec3::ZERO, 0.0f64);
                 let mut energy = 0.0;
                 self.each_taut_string(t, state, |_, taut| {
                     max_t = max_t.max(taut.tension);
                     energy += 0.5 * taut.stiffness * taut.stretch * taut.stretch;
                     on_mass += taut.tension * taut.direction;
-                    torque += taut.anchor_arm.cross(-taut.tension * taut.direction);
+                    torque += taut.anchor.cross(-taut.tension * taut.direction);
                 });
-                (on_mass, -on_mass, torque, max_t, energy)
+                let turn = DMat3::from_quat(f.orientation);
+                let on_mass = turn * on_mass;
+                (on_mass, -on_mass, turn * torque, max_t, energy)
             }
         }
     }
@@ -393,9 +398,17 @@ impl Drive {
             }
             _ => None,
         };
-        // The frame's rotation as a matrix, once: two turns per string at 15 flops each
-        // instead of the quaternion's 30.
-        let turn = DMat3::from_quat(f.orientation);
+        // In the frame's axes: the string runs from the exit point E = x_m + R u_i r_e to the
+        // anchor x_f + R A_i, so d = R (A_i - u_i r_e) + (x_f - x_m) and, turned back,
+        // R^T d = (A_i - u_i r_e) + R^T (x_f - x_m): the mass's offset and relative velocity
+        // and the angular velocity are turned into the frame once, not each string's arms.
+        let back = DMat3::from_quat(f.orientation.conjugate());
+        let offset = back * (f.position - m.position);
+        let (relative_velocity, w_b) = if damped {
+            (back * (f.velocity - m.velocity), back * f.angular_velocity)
+        } else {
+            (DVec3::ZERO, DVec3::ZERO)
+        };
         for (i, (a, u)) in anchors.iter().zip(exits).enumerate() {
             // Servo-set string length: scheduled, or for the drive path (frame coordinates).
             // (L_i, dL_i/dt): scheduled, or for the drive path (frame coordinates), where
@@ -419,33 +432,30 @@ impl Drive {
                     )
                 }
             };
-            let arm = turn * (*u * *exit_radius);
-            let anchor_arm = turn * *a;
-            let aw = f.position + anchor_arm;
-            let ew = m.position + arm;
-            let d = aw - ew;
+            let arm = *a - *u * *exit_radius;
+            let d = arm + offset;
             let len = d.length();
             if len < 1e-12 {
                 continue;
             }
-            let dir = d / len;
             let stretch = len - string.max(0.0) - rest_length;
+            if stretch <= 0.0 {
+                continue;
+            }
+            let dir = d / len;
             // A string reeled out to a negative length acts as 0: it no longer moves.
             let reeling = if string > 0.0 { string_rate } else { 0.0 };
+            // ds/dt = e . (v_f - v_m + w x R (A_i - u_i r_e)) - dL_i/dt, in the frame's axes.
             let stretch_rate = if damped {
-                let w = f.angular_velocity;
-                dir.dot(f.velocity + w.cross(anchor_arm) - m.velocity - w.cross(arm)) - reeling
+                dir.dot(relative_velocity + w_b.cross(arm)) - reeling
             } else {
                 0.0
             };
             let tension = (stiffness * stretch + damping * stretch_rate).max(0.0);
-            if stretch <= 0.0 {
-                continue;
-            }
             visit(
                 i,
                 TautString {
-                    anchor_arm,
+                    anchor: *a,
                     direction: dir,
                     stretch,
                     stiffness: *stiffness,
