@@ -248,7 +248,7 @@ impl Metrics {
         } else {
             self.close_hop();
         }
-        let face = robot.geometry.face_index(f.orientation, n);
+        let face = robot.geometry.face_index_near(f.orientation, n, self.face);
         if face != self.face {
             let centre = |i: usize| {
                 let poly = robot.geometry.polyhedron();

@@ -381,17 +381,21 @@ impl Drive {
         };
         // Scheduled lengths, if any: into a stack buffer (no allocation per step for up to
         // STACK_STRINGS strings).
-        let mut stack = [0.0f64; STACK_STRINGS];
-        let mut heap = Vec::new();
-        let scheduled: Option<&[f64]> = schedule.as_ref().map(|s| {
-            let buffer = scratch(&mut stack, &mut heap, anchors.len());
-            s.0.lengths(t, buffer);
-            &*buffer
-        });
-        let mut rate_stack = [0.0f64; STACK_STRINGS];
-        let mut rate_heap = Vec::new();
+        // (The buffers are filled only for a schedule: the drive-derived lengths need none.)
+        let (mut stack, mut rate_stack);
+        let (mut heap, mut rate_heap) = (Vec::new(), Vec::new());
+        let scheduled: Option<&[f64]> = match schedule {
+            Some(s) => {
+                stack = [0.0f64; STACK_STRINGS];
+                let buffer = scratch(&mut stack, &mut heap, anchors.len());
+                s.0.lengths(t, buffer);
+                Some(&*buffer)
+            }
+            None => None,
+        };
         let scheduled_rates: Option<&[f64]> = match (schedule, damped) {
             (Some(s), true) => {
+                rate_stack = [0.0f64; STACK_STRINGS];
                 let buffer = scratch(&mut rate_stack, &mut rate_heap, anchors.len());
                 s.0.rates(t, buffer);
                 Some(&*buffer)

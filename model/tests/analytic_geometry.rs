@@ -576,3 +576,86 @@ fn errata_table1_and_matlab_arrays() {
         d.face_circumradius(),
     );
 }
+
+/// `face_index_near` gives the full search's face from any hint: for every shape, 4 000
+/// orientations (spread by a low-discrepancy sequence, plus turns about each face normal's
+/// neighbours' edges that end within 1e-7 rad of the half-angle bound theta_k / 2 on both
+/// sides), every hint, and a ground normal of length 1 and 3, tilted or not.
+#[test]
+fn face_index_near_agrees_with_the_search_from_every_hint() {
+    let shapes = [
+        FrameShape::Prism {
+            sides: 3,
+            length: 0.3,
+        },
+        FrameShape::Prism {
+            sides: 8,
+            length: 0.2,
+        },
+        FrameShape::Tetrahedron,
+        FrameShape::Cube,
+        FrameShape::Octahedron,
+        FrameShape::Dodecahedron,
+        FrameShape::Icosahedron,
+    ];
+    // Orientations: a Halton-like spread of axis-angle rotations.
+    let frac = |x: f64| x - x.floor();
+    let mut orientations: Vec<DQuat> = (1..=4000)
+        .map(|i| {
+            let i = i as f64;
+            let (u, v, w) = (
+                frac(i * 0.618_033_988_75),
+                frac(i * 0.754_877_666_25),
+                frac(i * 0.569_840_290_99),
+            );
+            let z = 2.0 * u - 1.0;
+            let phi = 2.0 * PI * v;
+            let axis = DVec3::new(
+                (1.0 - z * z).sqrt() * phi.cos(),
+                (1.0 - z * z).sqrt() * phi.sin(),
+                z,
+            );
+            DQuat::from_axis_angle(axis, PI * w)
+        })
+        .collect();
+    for shape in &shapes {
+        let g = FrameGeometry::new(shape, 0.25).unwrap();
+        let normals: Vec<DVec3> = g.face_normals().collect();
+        // Turns that bring a face's neighbour direction to just inside and outside the bound:
+        // down = -Z in the world; rest on face k (its normal turned to -Z), then tip toward
+        // the closest other normal by theta_k / 2 +- 1e-7.
+        let mut near_bound = Vec::new();
+        for (k, nk) in normals.iter().enumerate() {
+            let (j, cos) = normals
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != k)
+                .map(|(j, nj)| (j, nk.dot(*nj)))
+                .fold((k, -2.0), |a, b| if b.1 > a.1 { b } else { a });
+            let theta = cos.clamp(-1.0, 1.0).acos();
+            let rest = DQuat::from_rotation_arc(*nk, DVec3::NEG_Z);
+            let axis = (rest * *nk).cross(rest * normals[j]).normalize();
+            for delta in [-1e-7, 1e-7] {
+                near_bound.push(DQuat::from_axis_angle(axis, 0.5 * theta + delta) * rest);
+            }
+        }
+        orientations.truncate(4000);
+        orientations.extend(near_bound);
+        for ground in [
+            DVec3::Z,
+            3.0 * DVec3::Z,
+            DQuat::from_rotation_y(0.2) * DVec3::Z,
+        ] {
+            for q in &orientations {
+                let full = g.face_index(*q, ground);
+                for hint in 0..normals.len() + 1 {
+                    assert_eq!(
+                        g.face_index_near(*q, ground, hint),
+                        full,
+                        "{shape:?}, hint {hint}, orientation {q:?}, ground {ground:?}"
+                    );
+                }
+            }
+        }
+    }
+}

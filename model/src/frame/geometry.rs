@@ -75,6 +75,11 @@ pub struct FrameGeometry {
     front_edge: (f64, f64),
     back_edge: (f64, f64),
     back_feature: BackFeature,
+    /// The faces' outward unit normals, rest pose, in one array (the face search's loop).
+    normals: Vec<DVec3>,
+    /// Per face k: cos^2(theta_k / 2), theta_k the smallest angle between its normal and any
+    /// other face's ([`FrameGeometry::face_index_near`]).
+    sure_cos2: Vec<f64>,
 }
 
 impl FrameGeometry {
@@ -184,6 +189,21 @@ impl FrameGeometry {
         let dihedral_angle_rad = std::f64::consts::PI - cos_normals.acos();
 
         let volume = polyhedron.volume();
+        let normals: Vec<DVec3> = faces.iter().map(|f| f.normal).collect();
+        let sure_cos2 = normals
+            .iter()
+            .enumerate()
+            .map(|(k, nk)| {
+                let closest = normals
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != k)
+                    .map(|(_, nj)| nk.dot(*nj))
+                    .fold(-1.0f64, f64::max);
+                // cos^2(theta / 2) = (1 + cos theta) / 2.
+                0.5 * (1.0 + closest.clamp(-1.0, 1.0))
+            })
+            .collect();
         Ok(Self {
             shape: *shape,
             edge_length: l,
@@ -202,6 +222,8 @@ impl FrameGeometry {
             back_edge: (x_back, a.z),
             back_feature,
             polyhedron,
+            normals,
+            sure_cos2,
         })
     }
 
@@ -342,11 +364,25 @@ impl FrameGeometry {
     /// (frame to world, applied to rest-pose coordinates), is closest to -`ground_normal`
     /// (any non-zero vector pointing out of the ground, e.g. +z). Allocation-free.
     pub fn face_index(&self, orientation: DQuat, ground_normal: DVec3) -> usize {
-        face_below(
-            self.polyhedron.faces().iter().map(|f| f.normal),
-            orientation,
-            ground_normal,
-        )
+        face_below(self.normals.iter().copied(), orientation, ground_normal)
+    }
+
+    /// [`FrameGeometry::face_index`], knowing that the frame rested on face `hint` a moment
+    /// ago: the same index, without the search while the frame has not turned far. With `d`
+    /// the down direction in the frame's axes, `hint` is the unique closest face when the angle
+    /// alpha between d and its normal n_k is below theta_k / 2, theta_k the smallest angle
+    /// between n_k and any other face normal n_j: then angle(d, n_j) >= theta_k - alpha >
+    /// alpha. The test is (n_k . d)^2 > cos^2(theta_k / 2) |d|^2 with n_k . d > 0, kept 1e-9
+    /// relative clear of the bound so that the search's rounding could not pick another face.
+    pub fn face_index_near(&self, orientation: DQuat, ground_normal: DVec3, hint: usize) -> usize {
+        if let (Some(n), Some(c2)) = (self.normals.get(hint), self.sure_cos2.get(hint)) {
+            let down = orientation.conjugate() * -ground_normal;
+            let d = n.dot(down);
+            if d > 0.0 && d * d > c2 * (1.0 + 1e-9) * down.length_squared() {
+                return hint;
+            }
+        }
+        self.face_index(orientation, ground_normal)
     }
 }
 
