@@ -187,8 +187,9 @@ pub struct FaceReference {
     pub normals: Vec<DVec3>,
     /// Q_k taking the rest pose's bottom face normal to face k's, frame coordinates.
     pub rotations: Vec<DQuat>,
-    /// The ground's outward unit normal, world.
-    pub ground_normal: DVec3,
+    /// The ground's outward unit normal, world (fixed at construction: the heading's
+    /// directions are derived from it).
+    ground_normal: DVec3,
     /// Heading reference instead of face reference.
     pub heading: bool,
     /// The open-loop face sequence instead of a sensed face (`drive.reference = "sequence"`).
@@ -196,6 +197,10 @@ pub struct FaceReference {
     /// For each face, the midpoint of each edge (i, i + 1) of its loop less the loop's
     /// centroid, frame coordinates, m: the heading reference's candidates, computed once.
     edge_midpoints: Vec<Vec<DVec3>>,
+    /// The heading reference's forward direction (downhill, y x n normalised) and lateral
+    /// direction n x forward, world, computed once from the ground normal n.
+    forward: DVec3,
+    lateral: DVec3,
 }
 
 impl FaceReference {
@@ -222,6 +227,7 @@ impl FaceReference {
                     .collect()
             })
             .collect();
+        let forward = (DVec3::Y.cross(ground_normal)).normalize_or_zero();
         Self {
             normals,
             rotations,
@@ -229,7 +235,14 @@ impl FaceReference {
             heading,
             sequence: None,
             edge_midpoints,
+            forward,
+            lateral: ground_normal.cross(forward),
         }
+    }
+
+    /// The ground's outward unit normal, world.
+    pub fn ground_normal(&self) -> DVec3 {
+        self.ground_normal
     }
 }
 
@@ -497,8 +510,7 @@ impl Drive {
             Some(r) if r.heading => {
                 let n = r.ground_normal;
                 let k = self.bottom_face(f.orientation);
-                let forward = (DVec3::Y.cross(n)).normalize_or_zero();
-                let lateral = n.cross(forward);
+                let (forward, lateral) = (r.forward, r.lateral);
                 let offside = f.position.dot(lateral);
                 let mut best = (f64::NEG_INFINITY, forward);
                 for local in &r.edge_midpoints[k] {
