@@ -265,8 +265,8 @@ r2 = 0.0
 [sim]
 duration = 2.0
 "#;
-    let (m, k, a) = (1.0, 200.0, 0.03);
-    let w = (k / m as f64).sqrt();
+    let (m, k, a): (f64, f64, f64) = (1.0, 200.0, 0.03);
+    let w = (k / m).sqrt();
     for h in [0.001, 1.0 / 60.0] {
         let config = from_toml_str(text, &[format!("sim.dt={h}")]).unwrap();
         let mut r = Robot::build(&config).unwrap();
