@@ -147,7 +147,10 @@ fn command_cases(scratch: &str) -> Vec<Case> {
         sched(&["--voltage", "13"], "voltage"),
         sched(&["--voltage", "nan"], "voltage"),
         sched(&["--load-derating", "0"], "derating"),
-        sched(&["--load-derating", "2"], "derating"),
+        sched(
+            &["--load-derating", "2"],
+            "--load-derating: load_derating = 2 is invalid",
+        ),
         sched(&["--servos", "5"], "--servos 5"),
         sched(&["--ids", "1..5"], "servo IDs"),
         sched(&["--ids", "250..261"], "--ids"),
@@ -258,7 +261,21 @@ fn command_cases(scratch: &str) -> Vec<Case> {
                 "--out",
                 s,
             ],
-            "budget",
+            "--budget 0 is out of range: allowed >= 1",
+        ),
+        case(
+            &[
+                "optimize",
+                "--preset",
+                "octagon-rolling",
+                "--budget",
+                "4",
+                "--population",
+                "8",
+                "--out",
+                s,
+            ],
+            "--budget 4 is below the 8 evaluations of cmaes's first generation",
         ),
         case(
             &[
@@ -270,7 +287,7 @@ fn command_cases(scratch: &str) -> Vec<Case> {
                 "--out",
                 s,
             ],
-            "generations",
+            "--generations 0 is out of range: allowed >= 1",
         ),
         case(
             &[

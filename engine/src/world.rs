@@ -1155,7 +1155,7 @@ impl World {
         best
     }
 
-    /// (contact work, applied work, normal impulse) of the step so far.
+    /// (contact work, applied work, normal impulse, applied peak) of the step so far.
     fn works(&self) -> [f64; 4] {
         [
             self.stats.contact_work,

@@ -7,11 +7,24 @@
 
 use thiserror::Error;
 
+/// " unit", or nothing for a unitless value (no double space in the message).
+fn with_space(unit: &str) -> String {
+    if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    }
+}
+
 /// Everything that can go wrong in `polyroll-hardware`.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum HardwareError {
     /// A numeric value lies outside its inclusive allowed range `min..=max`.
-    #[error("{field} = {value} {unit} is outside the allowed range {min}..={max} {unit}")]
+    #[error(
+        "{field} = {value}{} is outside the allowed range {min}..={max}{}",
+        with_space(unit),
+        with_space(unit)
+    )]
     OutOfRange {
         /// Name of the field or argument, e.g. `"goal_position_deg"`.
         field: String,
@@ -27,7 +40,10 @@ pub enum HardwareError {
 
     /// A numeric value violates a requirement that is not an inclusive range
     /// (non-finite, not strictly positive, a half-open interval such as `(0, 1]`).
-    #[error("{field} = {value} {unit} is invalid: it must be {requirement}")]
+    #[error(
+        "{field} = {value}{} is invalid: it must be {requirement}",
+        with_space(unit)
+    )]
     InvalidValue {
         /// Name of the field or argument.
         field: String,

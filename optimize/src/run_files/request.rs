@@ -220,6 +220,28 @@ impl RunRequest {
                 )));
             }
         }
+        for (flag, given) in [
+            ("--budget", self.budget),
+            ("--generations", self.generations),
+        ] {
+            if given == Some(0) {
+                return Err(run_error(format!("{flag} 0 is out of range: allowed >= 1")));
+            }
+        }
+        // An evaluation budget below the first generation's evaluations would stop before any
+        // generation is told (grid4's rounds are checked above).
+        if let (Some(max), false) = (self.budget, method == "grid4") {
+            let m = self.method()?;
+            if m.validate(dimension).is_ok() {
+                let first = m.max_next_evaluations(&m.init(dimension, self.seed()));
+                if max < first {
+                    return Err(run_error(format!(
+                        "--budget {max} is below the {first} evaluations of {method}'s first \
+                         generation: allowed >= {first}"
+                    )));
+                }
+            }
+        }
         Ok(())
     }
 
