@@ -101,3 +101,48 @@ fn a_sensor_turned_strings_drive_has_no_schedule() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
 }
+
+/// A design without strings whose drive a sensor turns still gets its schedule (the anchors
+/// give the kinematics and speeds), and the report says, in its text and its JSON, that the
+/// schedule is the loop in the frame's axes and not the whole drive; a frame-fixed or
+/// open-loop drive gets no such note.
+#[test]
+fn a_sensor_turned_drive_without_strings_is_scheduled_with_a_note() {
+    let args = |preset: &'static str, json: bool| {
+        let mut a = vec![
+            "schedule",
+            "--preset",
+            preset,
+            "--pulley-radius",
+            "0.06",
+            "--no-closed-loop",
+        ];
+        if json {
+            a.push("--json");
+        }
+        a
+    };
+    // icosahedron-rolling: the spring suspension with the heading reference.
+    let (_, out, _) = polyroll(&args("icosahedron-rolling", true));
+    let report: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let note = report["drive_note"].as_str().unwrap_or_default();
+    assert!(
+        note.starts_with("drive.reference = \"heading\"") && note.contains("frame's axes"),
+        "{note}"
+    );
+    let (_, _, text) = polyroll(&args("icosahedron-rolling", false));
+    assert!(
+        text.contains("  note: drive.reference = \"heading\""),
+        "{text}"
+    );
+    // seed-icosahedron-manual: frame-fixed; prototype-rolling: the open-loop sequence.
+    for preset in ["seed-icosahedron-manual", "prototype-rolling"] {
+        let (_, out, err) = polyroll(&args(preset, true));
+        let report: serde_json::Value = serde_json::from_str(&out).expect(&err);
+        assert!(
+            report["drive_note"].is_null(),
+            "{preset}: {}",
+            report["drive_note"]
+        );
+    }
+}

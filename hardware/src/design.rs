@@ -185,14 +185,24 @@ pub fn schedule_design(
 /// sensor (`drive.reference` face or heading) cannot be a schedule, and its closed loop would
 /// not be the design's.
 pub fn fixed_loop_reference(config: &Config) -> Result<(), HardwareError> {
-    match config.drive.as_ref().map(|d| d.reference.as_str()) {
-        Some(r) if r != "frame" && r != "sequence" => Err(HardwareError::InvalidSchedule {
+    match sensed_reference(config) {
+        Some(r) => Err(HardwareError::InvalidSchedule {
             reason: format!(
                 "drive.reference = {r:?}: a servo schedule is one fixed loop in the frame's \
                  axes (allowed \"frame\" or the open-loop \"sequence\"); a face or heading \
                  reference needs a sensor and a controller that picks the poses by face"
             ),
         }),
-        _ => Ok(()),
+        None => Ok(()),
     }
+}
+
+/// The drive's reference if a sensor turns it (`drive.reference` other than "frame" or the
+/// open-loop "sequence"): such a drive is no fixed loop in the frame's axes.
+pub fn sensed_reference(config: &Config) -> Option<&str> {
+    config
+        .drive
+        .as_ref()
+        .map(|d| d.reference.as_str())
+        .filter(|r| *r != "frame" && *r != "sequence")
 }

@@ -90,6 +90,10 @@ pub struct ScheduleReport {
     pub slack_events: Option<u64>,
     /// Why the closed-loop check was not run, if it was not.
     pub closed_loop_note: Option<String>,
+    /// Why the schedule is not the design's whole drive, if it is not: a drive turned by a
+    /// sensed face or heading (a design without strings, whose anchors serve the kinematics;
+    /// a strings design with one is refused).
+    pub drive_note: Option<String>,
     /// The `.mtn` timing, if the step time fits the format.
     pub mtn: Option<MtnTiming>,
     /// Why it does not, if it does not.
@@ -168,6 +172,13 @@ impl ScheduleReport {
             slack_events: closed.as_ref().map(|c| c.cosim.slack_events),
             closed_loop: closed,
             closed_loop_note: note,
+            drive_note: crate::design::sensed_reference(&robot.config).map(|r| {
+                format!(
+                    "drive.reference = {r:?}: this is the drive's loop in the frame's axes, for \
+                     its kinematics and speeds; the design turns the loop by a sensed face or \
+                     heading, which a fixed schedule cannot do"
+                )
+            }),
             mtn,
             mtn_note,
             packet_bus_time_s: bus_time_s(packet_bytes, DEFAULT_BAUD_BPS)?,
@@ -189,6 +200,9 @@ impl ScheduleReport {
             self.frequency_hz,
             self.amplitude_m
         ));
+        if let Some(note) = &self.drive_note {
+            out.push(format!("  note: {note}"));
+        }
         out.push(format!("  mapping: {}", self.mapping.describe()));
         out.push(format!(
             "  servo ceiling: {:.1} units = {:.2} rpm at {:.1} V, load derating {:.2}",
