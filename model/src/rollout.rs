@@ -112,7 +112,7 @@ impl LedgerAccount {
 pub struct Rollout {
     /// The metrics.
     pub summary: Summary,
-    /// Samples at the configured rate (empty unless requested).
+    /// The initial state at t = 0, then samples at the configured rate (empty unless requested).
     pub trajectory: Vec<Sample>,
 }
 
@@ -222,7 +222,12 @@ pub fn run_watched(
     let mut metrics = Metrics::new(robot, world.state());
     let every = (1.0 / (robot.config.sim.sample_rate * dt)).round().max(1.0) as u64;
     let mut trajectory = Vec::new();
-    let mut ledger = LedgerAccount::new(robot, &world);
+    let ledger = LedgerAccount::new(robot, &world);
+    // The initial state first, at t = 0 (no step yet: no contact points, no work).
+    if record {
+        trajectory.push(sample(robot, &world, 0.0, &ledger));
+    }
+    let mut ledger = ledger;
     let start = std::time::Instant::now();
     let mut last_report = 0.0;
     // A state that runs away grows exponentially: looked for with the wall clock, every 256
@@ -270,31 +275,7 @@ pub fn run_watched(
         metrics.record(robot, world.state(), dt, &stats);
         ledger.record(&stats);
         if record && (k + 1) % every == 0 {
-            let s = world.state();
-            let f = &s.bodies[robot.frame.0];
-            let mass = robot
-                .mass
-                .map(|m| s.bodies[m.0].position.to_array())
-                .unwrap_or([f64::NAN; 3]);
-            trajectory.push(Sample {
-                t: s.time,
-                position: f.position.to_array(),
-                orientation: [
-                    f.orientation.w,
-                    f.orientation.x,
-                    f.orientation.y,
-                    f.orientation.z,
-                ],
-                velocity: f.velocity.to_array(),
-                angular_velocity: f.angular_velocity.to_array(),
-                mass,
-                face: robot
-                    .geometry
-                    .face_index(f.orientation, robot.ground_normal),
-                contacts: world.stats().contacts,
-                roll_angle_rad: metrics.roll_angle(),
-                energy: ledger.ledger(robot, &world),
-            });
+            trajectory.push(sample(robot, &world, metrics.roll_angle(), &ledger));
         }
     }
     check(&world)?;
@@ -304,6 +285,35 @@ pub fn run_watched(
         summary,
         trajectory,
     })
+}
+
+/// The sample of `world`'s state now, with the roll angle so far (rad) and the ledger.
+fn sample(robot: &Robot, world: &World, roll_angle_rad: f64, ledger: &LedgerAccount) -> Sample {
+    let s = world.state();
+    let f = &s.bodies[robot.frame.0];
+    let mass = robot
+        .mass
+        .map(|m| s.bodies[m.0].position.to_array())
+        .unwrap_or([f64::NAN; 3]);
+    Sample {
+        t: s.time,
+        position: f.position.to_array(),
+        orientation: [
+            f.orientation.w,
+            f.orientation.x,
+            f.orientation.y,
+            f.orientation.z,
+        ],
+        velocity: f.velocity.to_array(),
+        angular_velocity: f.angular_velocity.to_array(),
+        mass,
+        face: robot
+            .geometry
+            .face_index(f.orientation, robot.ground_normal),
+        contacts: world.stats().contacts,
+        roll_angle_rad,
+        energy: ledger.ledger(robot, world),
+    }
 }
 
 /// The trajectory as CSV text.

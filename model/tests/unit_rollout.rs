@@ -24,8 +24,9 @@ fn cube(sets: &[&str]) -> Robot {
     Robot::build(&from_toml_str(CUBE, &sets).unwrap()).unwrap()
 }
 
-/// 0.1 s at 1 ms is 100 steps; at the default 100 Hz a sample every 10 steps, at t = 0.01 k
-/// (k = 1..10; time summed from 1 ms steps: round-off 1e-15). A cube at rest on its face stays
+/// 0.1 s at 1 ms is 100 steps; at the default 100 Hz the initial state and then a sample every
+/// 10 steps, at t = 0.01 k (k = 0..10; time summed from 1 ms steps: round-off 1e-15); the
+/// initial sample has no contact points and no work yet, the others the cube's 4 corners. A cube at rest on its face stays
 /// there: centroid at (0, 0, l/2), identity orientation, on its bottom face, no velocity; its
 /// energy is all potential, m g l/2 = 1.5 * 9.81 * 0.1 J, and nothing is unexplained. Without a
 /// moving mass the mass columns are NaN.
@@ -44,7 +45,7 @@ fn resting_cube_samples_every_hundredth_of_a_second() {
     assert_eq!(s.steps, 100);
     assert!((s.duration_s - 0.1).abs() < 1e-14, "{}", s.duration_s);
     assert_eq!(s.dt, 0.001);
-    assert_eq!(out.trajectory.len(), 10);
+    assert_eq!(out.trajectory.len(), 11);
     let (m, l, g, h) = (1.5, 0.2, STANDARD_GRAVITY, 0.001);
     let diag_n = 1.0 / m + 2.0 * (l / 2.0f64).powi(2) / (m * l * l / 6.0);
     let v_c = r.model.contact_params().regularization * diag_n * m * g * h / 4.0;
@@ -52,7 +53,7 @@ fn resting_cube_samples_every_hundredth_of_a_second() {
     let v_grav = m * g * l / 2.0;
     for (k, p) in out.trajectory.iter().enumerate() {
         assert!(
-            (p.t - 0.01 * (k + 1) as f64).abs() < 1e-14,
+            (p.t - 0.01 * k as f64).abs() < 1e-14,
             "sample {k}: t = {}",
             p.t
         );
@@ -66,6 +67,7 @@ fn resting_cube_samples_every_hundredth_of_a_second() {
         assert!(p.velocity.iter().all(|v| v.abs() <= v_c), "{p:?}");
         assert!(p.mass.iter().all(|m| m.is_nan()));
         assert_eq!(p.face, r.geometry.bottom_face());
+        assert_eq!(p.contacts, if k == 0 { 0 } else { 4 }, "sample {k}");
         let e = p.energy;
         assert!((e.gravity - v_grav).abs() <= de, "{e:?}");
         assert!(
@@ -87,8 +89,8 @@ fn resting_cube_samples_every_hundredth_of_a_second() {
     assert!(rollout::run(&r, false).unwrap().trajectory.is_empty());
 }
 
-/// At dt = 1/60 s, 0.5 s is 30 steps; 20 Hz samples every 3 steps (t = k/20), 60 Hz every step
-/// (t = k/60); `run_with` takes its own step and duration (1/120 s for 0.25 s: 30 steps).
+/// At dt = 1/60 s, 0.5 s is 30 steps; after the initial state, 20 Hz samples every 3 steps
+/// (t = k/20), 60 Hz every step (t = k/60); `run_with` takes its own step and duration (1/120 s for 0.25 s: 30 steps).
 #[test]
 fn steps_and_sampling_at_one_sixtieth() {
     for (rate, every) in [(20.0, 3usize), (60.0, 1)] {
@@ -100,9 +102,9 @@ fn steps_and_sampling_at_one_sixtieth() {
         let out = rollout::run(&r, true).unwrap();
         assert_eq!(out.summary.steps, 30);
         assert!((out.summary.duration_s - 0.5).abs() < 1e-14);
-        assert_eq!(out.trajectory.len(), 30 / every);
+        assert_eq!(out.trajectory.len(), 1 + 30 / every);
         for (k, p) in out.trajectory.iter().enumerate() {
-            let want = ((k + 1) * every) as f64 / 60.0;
+            let want = (k * every) as f64 / 60.0;
             assert!(
                 (p.t - want).abs() < 1e-13,
                 "rate {rate}: sample {k} at {}",
@@ -118,7 +120,8 @@ fn steps_and_sampling_at_one_sixtieth() {
 
 /// The CSV has the README's 25 columns (`t,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass_x,mass_y,
 /// mass_z,face,contacts,kinetic_j,gravity_j,spring_j,contact_work_j,drive_work_j,remainder_j`),
-/// one row per sample, each number written so that it reads back to the same f64.
+/// one row per sample (the initial state first), each number written so that it reads back to
+/// the same f64.
 #[test]
 fn trajectory_csv_columns_and_values() {
     let readme = "t,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,mass_x,mass_y,mass_z,face,contacts,\
@@ -133,7 +136,8 @@ fn trajectory_csv_columns_and_values() {
         .map(|l| l.split(',').map(|x| x.parse::<f64>().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), out.trajectory.len());
-    assert_eq!(rows.len(), 5);
+    assert_eq!(rows.len(), 6);
+    assert_eq!(rows[0][0], 0.0);
     for (row, p) in rows.iter().zip(&out.trajectory) {
         assert_eq!(row.len(), 25);
         let e = p.energy;

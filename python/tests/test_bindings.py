@@ -57,9 +57,9 @@ def test_trajectory_is_the_cli_csv(cli, tmp_path):
     data = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
     for i, name in enumerate(header):
         np.testing.assert_array_equal(run.trajectory[name], data[:, i], err_msg=name)
-    # Evenly sampled, the first sample one interval in.
+    # The initial state at t = 0, then evenly sampled.
     t = run.trajectory["t"]
-    assert t[0] == pytest.approx(t[1] - t[0])
+    assert t[0] == 0.0
     np.testing.assert_allclose(np.diff(t), t[1] - t[0], rtol=1e-9)
 
 

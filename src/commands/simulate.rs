@@ -106,8 +106,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<ExitCode> {
         && config.sim.sample_rate * config.sim.duration < 1.0
     {
         eprintln!(
-            "warning: sim.sample_rate = {} Hz takes no trajectory sample in sim.duration = {} s \
-             (the first is at 1 / sim.sample_rate)",
+            "warning: sim.sample_rate = {} Hz takes no trajectory sample after t = 0 in \
+             sim.duration = {} s (the next is at 1 / sim.sample_rate)",
             config.sim.sample_rate, config.sim.duration
         );
     }
