@@ -222,12 +222,11 @@ pub fn run_watched(
     let mut metrics = Metrics::new(robot, world.state());
     let every = (1.0 / (robot.config.sim.sample_rate * dt)).round().max(1.0) as u64;
     let mut trajectory = Vec::new();
-    let ledger = LedgerAccount::new(robot, &world);
+    let mut ledger = LedgerAccount::new(robot, &world);
     // The initial state first, at t = 0 (no step yet: no contact points, no work).
     if record {
         trajectory.push(sample(robot, &world, 0.0, &ledger));
     }
-    let mut ledger = ledger;
     let start = std::time::Instant::now();
     let mut last_report = 0.0;
     // A state that runs away grows exponentially: looked for with the wall clock, every 256
