@@ -1,7 +1,7 @@
 //! Contact: detection of contact points, assembly of the Delassus operator, and the impulse
 //! solve. The cone complementarity problem is solved by a fast path that guesses the active set
 //! and solves a small linear system ([`fast_path`]), else a semismooth Newton iteration
-//! ([`newton`]), else the lagged-cone fixed point of convex QPs ([`lagged`]) solved by Newton in
+//! ([`newton`]), else the same in the bodies' velocities ([`factored`]), else the lagged-cone fixed point of convex QPs ([`lagged`]) solved by Newton in
 //! the primal velocities ([`primal`]), with clarabel ([`conic`]) as the reference and the last
 //! fallback. [`kkt`] audits any answer. `clarabel` appears only here.
 //!
@@ -15,6 +15,7 @@ pub(crate) mod assemble;
 pub(crate) mod conic;
 pub(crate) mod dense;
 pub(crate) mod detect;
+pub(crate) mod factored;
 pub(crate) mod fast_path;
 pub(crate) mod kkt;
 pub(crate) mod lagged;
@@ -219,7 +220,7 @@ pub enum SolvePath {
     /// The active-set guess satisfied the QP's optimality conditions.
     FastPath,
     /// The semismooth Newton iteration converged (from the fast path's last guess, or the
-    /// warm start), or its iterate's modes polished by the fast path did.
+    /// warm start), in the impulses or, from their iterate, in the bodies' velocities.
     Newton,
     /// The lagged-cone fixed point with its QPs solved by Newton in the primal velocities.
     Primal,

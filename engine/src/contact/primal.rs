@@ -54,12 +54,12 @@ pub(crate) struct PrimalScratch {
     work: Vec<f64>,
     taken: Vec<bool>,
     /// R = eps diag N, per row.
-    reg: Vec<f64>,
+    pub(crate) reg: Vec<f64>,
     r: Vec<f64>,
-    u: Vec<f64>,
-    y: Vec<f64>,
-    lam: Vec<f64>,
-    grad: Vec<f64>,
+    pub(crate) u: Vec<f64>,
+    pub(crate) y: Vec<f64>,
+    pub(crate) lam: Vec<f64>,
+    pub(crate) grad: Vec<f64>,
     /// A grad (the stopping test), then A d (the line search).
     ad: Vec<f64>,
     /// y at the line search's start, and at its trial point.
@@ -152,8 +152,185 @@ impl PrimalScratch {
         self.warm = true;
     }
 
+    /// lambda(u) and grad f = u - A^T lambda at the current u (y from `contact_velocity`);
+    /// with `hessian`, also G's blocks. Returns the velocity error |A grad|_inf.
+    pub(crate) fn evaluate(&mut self, bounds: &[f64], hessian: bool) -> f64 {
+        let s = self;
+        let dim = s.dim;
+        s.contact_velocity();
+        s.lam.clear();
+        s.lam.resize(dim, 0.0);
+        s.g.clear();
+        for (i, &b) in bounds.iter().enumerate() {
+            let rows = 3 * i..3 * i + 3;
+            if hessian {
+                let mut g = [0.0; 9];
+                project(
+                    &s.y[rows.clone()],
+                    &s.reg[rows.clone()],
+                    b,
+                    &mut s.lam[rows],
+                    Some(&mut g),
+                );
+                s.g.push(g);
+            } else {
+                project(
+                    &s.y[rows.clone()],
+                    &s.reg[rows.clone()],
+                    b,
+                    &mut s.lam[rows],
+                    None,
+                );
+            }
+        }
+        s.grad.clear();
+        for c in 0..s.k {
+            let col = &s.a[c * dim..(c + 1) * dim];
+            let atl: f64 = col.iter().zip(&s.lam).map(|(a, l)| a * l).sum();
+            s.grad.push(s.u[c] - atl);
+        }
+        s.ad.clear();
+        s.ad.resize(dim, 0.0);
+        for (c, gc) in s.grad.iter().enumerate() {
+            for (adi, ai) in s.ad.iter_mut().zip(&s.a[c * dim..(c + 1) * dim]) {
+                *adi += ai * gc;
+            }
+        }
+        s.ad.iter().fold(0.0f64, |a, b| a.max(b.abs()))
+    }
+
+    /// k = rank N, the columns of A.
+    pub(crate) fn rank(&self) -> usize {
+        self.k
+    }
+
+    /// d . grad, the slope of f along the direction in `lu.rhs`.
+    pub(crate) fn direction_slope(&self) -> f64 {
+        self.lu.rhs.iter().zip(&self.grad).map(|(a, b)| a * b).sum()
+    }
+
+    /// u += alpha d, d the direction in `lu.rhs`.
+    pub(crate) fn move_along(&mut self, alpha: f64) {
+        for (uc, dc) in self.u.iter_mut().zip(&self.lu.rhs) {
+            *uc += alpha * dc;
+        }
+    }
+
+    /// The Newton direction of f at the last [`PrimalScratch::evaluate`] (with its blocks):
+    /// H d = -grad with H = I + sum_i A_i^T G_i A_i, d into `lu.rhs`. `coupling`, per
+    /// contact, adds (c_1, c_2) to G's column of the normal (the exact Coulomb bound's
+    /// d lambda_t / d(-y_n), [`super::factored`]). False if H is singular.
+    pub(crate) fn direction(&mut self, coupling: Option<&[[f64; 2]]>) -> bool {
+        let (dim, k) = (self.dim, self.k);
+        let s = self;
+        s.lu.reset(k);
+        for c in 0..k {
+            s.lu.a[c * k + c] = 1.0;
+        }
+        for (i, g) in s.g.iter().enumerate() {
+            let mut g = *g;
+            if let Some(c) = coupling {
+                g[3] += c[i][0];
+                g[6] += c[i][1];
+            }
+            if g.iter().all(|x| *x == 0.0) {
+                continue;
+            }
+            for p in 0..k {
+                let ap = &s.a[p * dim + 3 * i..p * dim + 3 * i + 3];
+                // G A_i column p.
+                let ga = [
+                    g[0] * ap[0] + g[1] * ap[1] + g[2] * ap[2],
+                    g[3] * ap[0] + g[4] * ap[1] + g[5] * ap[2],
+                    g[6] * ap[0] + g[7] * ap[1] + g[8] * ap[2],
+                ];
+                for q in 0..k {
+                    let aq = &s.a[q * dim + 3 * i..q * dim + 3 * i + 3];
+                    s.lu.a[p * k + q] += aq[0] * ga[0] + aq[1] * ga[1] + aq[2] * ga[2];
+                }
+            }
+        }
+        s.lu.rhs.extend(s.grad.iter().map(|g| -g));
+        s.lu.solve(k)
+    }
+
+    /// The exact line search along the direction in `lu.rhs` from the last evaluation, with
+    /// the friction bounds `bounds`: f is convex and C^1, its slope along d is monotone; the
+    /// step is the root of the slope in (0, 1], or 1 if f still falls there. Returns it (u is
+    /// not moved).
+    pub(crate) fn line_search(&mut self, bounds: &[f64]) -> f64 {
+        let dim = self.dim;
+        let s = self;
+        let d = &s.lu.rhs;
+        s.y0.clear();
+        s.y0.extend_from_slice(&s.y);
+        s.ad.clear();
+        s.ad.resize(dim, 0.0);
+        for (c, dc) in d.iter().enumerate() {
+            for (adi, ai) in s.ad.iter_mut().zip(&s.a[c * dim..(c + 1) * dim]) {
+                *adi += ai * dc;
+            }
+        }
+        let du: f64 = d.iter().zip(&s.u).map(|(a, b)| a * b).sum();
+        let dd: f64 = d.iter().map(|a| a * a).sum();
+        let slope0: f64 = d.iter().zip(&s.grad).map(|(a, b)| a * b).sum();
+        let mut alpha = 1.0;
+        let mut hi_slope = PrimalQp::slope(
+            bounds,
+            &s.reg,
+            &s.y0,
+            &s.ad,
+            du,
+            dd,
+            1.0,
+            &mut s.y_trial,
+            &mut s.lam,
+        );
+        if slope0 < 0.0 && hi_slope > 0.0 {
+            // Illinois regula falsi on [0, 1].
+            let (mut lo, mut hi, mut lo_slope) = (0.0f64, 1.0f64, slope0);
+            let mut side = 0i8;
+            for _ in 0..40 {
+                alpha = (lo * hi_slope - hi * lo_slope) / (hi_slope - lo_slope);
+                if !(alpha > lo && alpha < hi) {
+                    alpha = 0.5 * (lo + hi);
+                }
+                let sl = PrimalQp::slope(
+                    bounds,
+                    &s.reg,
+                    &s.y0,
+                    &s.ad,
+                    du,
+                    dd,
+                    alpha,
+                    &mut s.y_trial,
+                    &mut s.lam,
+                );
+                if sl.abs() <= LINE_SEARCH_SLOPE * slope0.abs() || hi - lo <= 1e-14 {
+                    break;
+                }
+                if sl < 0.0 {
+                    lo = alpha;
+                    lo_slope = sl;
+                    if side == -1 {
+                        hi_slope *= 0.5;
+                    }
+                    side = -1;
+                } else {
+                    hi = alpha;
+                    hi_slope = sl;
+                    if side == 1 {
+                        lo_slope *= 0.5;
+                    }
+                    side = 1;
+                }
+            }
+        }
+        alpha
+    }
+
     /// y = A u + r.
-    fn contact_velocity(&mut self) {
+    pub(crate) fn contact_velocity(&mut self) {
         let dim = self.dim;
         self.y.clear();
         self.y.extend_from_slice(&self.r);
@@ -232,53 +409,6 @@ pub(crate) struct PrimalQp<'a> {
 }
 
 impl PrimalQp<'_> {
-    /// lambda(u) and grad f = u - A^T lambda at the current u (y from `contact_velocity`);
-    /// with `hessian`, also G's blocks. Returns the velocity error |A grad|_inf.
-    fn evaluate(&mut self, bounds: &[f64], hessian: bool) -> f64 {
-        let s = &mut *self.scratch;
-        let dim = s.dim;
-        s.contact_velocity();
-        s.lam.clear();
-        s.lam.resize(dim, 0.0);
-        s.g.clear();
-        for (i, &b) in bounds.iter().enumerate() {
-            let rows = 3 * i..3 * i + 3;
-            if hessian {
-                let mut g = [0.0; 9];
-                project(
-                    &s.y[rows.clone()],
-                    &s.reg[rows.clone()],
-                    b,
-                    &mut s.lam[rows],
-                    Some(&mut g),
-                );
-                s.g.push(g);
-            } else {
-                project(
-                    &s.y[rows.clone()],
-                    &s.reg[rows.clone()],
-                    b,
-                    &mut s.lam[rows],
-                    None,
-                );
-            }
-        }
-        s.grad.clear();
-        for c in 0..s.k {
-            let col = &s.a[c * dim..(c + 1) * dim];
-            let atl: f64 = col.iter().zip(&s.lam).map(|(a, l)| a * l).sum();
-            s.grad.push(s.u[c] - atl);
-        }
-        s.ad.clear();
-        s.ad.resize(dim, 0.0);
-        for (c, gc) in s.grad.iter().enumerate() {
-            for (adi, ai) in s.ad.iter_mut().zip(&s.a[c * dim..(c + 1) * dim]) {
-                *adi += ai * gc;
-            }
-        }
-        s.ad.iter().fold(0.0f64, |a, b| a.max(b.abs()))
-    }
-
     /// Slope of f along d at u + alpha d: d.(u + alpha d) - (A d).lambda(y0 + alpha A d), with
     /// u, y0 the step's start and `ad` = A d. Writes lambda(alpha) to `lam`.
     #[allow(clippy::too_many_arguments)]
@@ -322,12 +452,10 @@ impl BoundedQp for PrimalQp<'_> {
         if !tolerance.is_finite() {
             return Err(("non-finite free contact velocity".into(), 0));
         }
-        let dim = self.scratch.dim;
-        let k = self.scratch.k;
         debug_assert!(self.scratch.warm, "prepare before solving");
         let mut iterations = 0;
         loop {
-            let error = self.evaluate(bounds, true);
+            let error = self.scratch.evaluate(bounds, true);
             if !error.is_finite() {
                 // NaN compares false: never accept it as converged.
                 return Err(("primal Newton met a non-finite value".into(), iterations));
@@ -340,104 +468,12 @@ impl BoundedQp for PrimalQp<'_> {
                 return Err(("primal Newton did not converge".into(), iterations));
             }
             iterations += 1;
-            // H = I + sum_i A_i^T G_i A_i; solve H d = -grad.
             let s = &mut *self.scratch;
-            s.lu.reset(k);
-            for c in 0..k {
-                s.lu.a[c * k + c] = 1.0;
-            }
-            for (i, g) in s.g.iter().enumerate() {
-                if g.iter().all(|x| *x == 0.0) {
-                    continue;
-                }
-                for p in 0..k {
-                    let ap = &s.a[p * dim + 3 * i..p * dim + 3 * i + 3];
-                    // G A_i column p.
-                    let ga = [
-                        g[0] * ap[0] + g[1] * ap[1] + g[2] * ap[2],
-                        g[3] * ap[0] + g[4] * ap[1] + g[5] * ap[2],
-                        g[6] * ap[0] + g[7] * ap[1] + g[8] * ap[2],
-                    ];
-                    for q in 0..k {
-                        let aq = &s.a[q * dim + 3 * i..q * dim + 3 * i + 3];
-                        s.lu.a[p * k + q] += aq[0] * ga[0] + aq[1] * ga[1] + aq[2] * ga[2];
-                    }
-                }
-            }
-            s.lu.rhs.extend(s.grad.iter().map(|g| -g));
-            if !s.lu.solve(k) {
+            if !s.direction(None) {
                 return Err(("primal Newton system singular".into(), iterations));
             }
-            // Exact line search: f is convex and C^1, its slope along d is monotone; the step
-            // is the root of the slope in (0, 1], or 1 if f still falls there.
-            let d = &s.lu.rhs;
-            s.y0.clear();
-            s.y0.extend_from_slice(&s.y);
-            s.ad.clear();
-            s.ad.resize(dim, 0.0);
-            for (c, dc) in d.iter().enumerate() {
-                for (adi, ai) in s.ad.iter_mut().zip(&s.a[c * dim..(c + 1) * dim]) {
-                    *adi += ai * dc;
-                }
-            }
-            let du: f64 = d.iter().zip(&s.u).map(|(a, b)| a * b).sum();
-            let dd: f64 = d.iter().map(|a| a * a).sum();
-            let slope0: f64 = d.iter().zip(&s.grad).map(|(a, b)| a * b).sum();
-            let mut alpha = 1.0;
-            let mut hi_slope = Self::slope(
-                bounds,
-                &s.reg,
-                &s.y0,
-                &s.ad,
-                du,
-                dd,
-                1.0,
-                &mut s.y_trial,
-                &mut s.lam,
-            );
-            if slope0 < 0.0 && hi_slope > 0.0 {
-                // Illinois regula falsi on [0, 1].
-                let (mut lo, mut hi, mut lo_slope) = (0.0f64, 1.0f64, slope0);
-                let mut side = 0i8;
-                for _ in 0..40 {
-                    alpha = (lo * hi_slope - hi * lo_slope) / (hi_slope - lo_slope);
-                    if !(alpha > lo && alpha < hi) {
-                        alpha = 0.5 * (lo + hi);
-                    }
-                    let sl = Self::slope(
-                        bounds,
-                        &s.reg,
-                        &s.y0,
-                        &s.ad,
-                        du,
-                        dd,
-                        alpha,
-                        &mut s.y_trial,
-                        &mut s.lam,
-                    );
-                    if sl.abs() <= LINE_SEARCH_SLOPE * slope0.abs() || hi - lo <= 1e-14 {
-                        break;
-                    }
-                    if sl < 0.0 {
-                        lo = alpha;
-                        lo_slope = sl;
-                        if side == -1 {
-                            hi_slope *= 0.5;
-                        }
-                        side = -1;
-                    } else {
-                        hi = alpha;
-                        hi_slope = sl;
-                        if side == 1 {
-                            lo_slope *= 0.5;
-                        }
-                        side = 1;
-                    }
-                }
-            }
-            for (uc, dc) in s.u.iter_mut().zip(&s.lu.rhs) {
-                *uc += alpha * dc;
-            }
+            let alpha = s.line_search(bounds);
+            s.move_along(alpha);
         }
     }
 }

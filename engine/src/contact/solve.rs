@@ -6,7 +6,9 @@
 //! 3. Otherwise the semismooth Newton iteration ([`super::newton`]) from the fast path's last
 //!    guess if only its slip directions had turned, else from the warm start, projected on the
 //!    cones: accepted when the Alart-Curnier residual meets the tolerance (it is zero exactly
-//!    at the Coulomb solution).
+//!    at the Coulomb solution). Should it stall (the contacts of a rigid edge or face), the
+//!    same equations in the range of N, the bodies' velocities ([`super::factored`]), from its
+//!    iterate, accepted by the same residual.
 //! 4. Otherwise the lagged-cone fixed point ([`super::lagged`]) with each QP solved by Newton
 //!    in the primal velocities ([`super::primal`]): globally convergent, from Newton's iterate.
 //! 5. Otherwise the same fixed point in clarabel ([`super::conic`]), the reference, started from
@@ -15,6 +17,7 @@
 //!    reported as not converged (a counted warning, not an abort).
 
 use super::conic::{ConicResult, ConicSolver};
+use super::factored::{self, FactoredScratch};
 use super::fast_path::{self, Attempts, FastPathScratch, Guess};
 use super::lagged::{self, LaggedScratch};
 use super::newton::{self, NewtonScratch};
@@ -27,6 +30,7 @@ use crate::state::ContactMemory;
 pub(crate) struct SolveScratch {
     pub fast: FastPathScratch,
     pub newton: NewtonScratch,
+    factored: FactoredScratch,
     /// The Newton iterate, kept while clarabel runs.
     newton_lambda: Vec<f64>,
     pub conic: ConicSolver,
@@ -51,6 +55,7 @@ impl SolveScratch {
     pub(crate) fn reserve(&mut self, m: usize, prepared: usize, params: &ContactParams) {
         self.fast.reserve(m);
         self.newton.reserve(m);
+        self.factored.reserve(m);
         self.newton_lambda.reserve(3 * m);
         self.conic.prepare(prepared, params);
         self.primal.reserve(m);
@@ -106,17 +111,13 @@ const FIRST_GUESS: Attempts = Attempts {
     until_turned: true,
 };
 
-/// Active-set guesses of the fast path from Newton's modes, after it stalled: there the
-/// direction's fixed point is what finishes it.
-const POLISH: Attempts = Attempts {
-    max: 20,
-    until_turned: false,
-};
-
 /// Most semismooth Newton steps before the primal lagged cone takes over: a converging
 /// iteration takes 3-5 (quadratic near the answer); one that has not converged by 10 is
 /// stalling at a kink, and the primal solver is cheaper than more of its steps.
 const NEWTON_MAX_ITERATIONS: u32 = 10;
+
+/// Most steps of the factored Newton iteration ([`super::factored`]).
+const FACTORED_MAX_ITERATIONS: u32 = 20;
 
 /// Newton's tolerance on the contact velocities, relative to the largest free contact
 /// velocity |r|: 1e-6, as precise as clarabel's lagged-cone fixed point (1e-6 on the normal
@@ -222,13 +223,14 @@ pub(crate) fn solve(
         // gait's recorded solves at 1/60 s: 9.5 % fewer instructions a solve, and the primal
         // lagged cone's share 2.6 -> 1.7 %).
         start_in_cones(contacts, &scratch.warm, fast_turned_only, lambda);
+        let tolerance = NEWTON_TOLERANCE * r.iter().fold(0.0f64, |a, b| a.max(b.abs())) + 1e-12;
         let res = newton::solve(
             n_mat,
             r,
             contacts,
             params.regularization,
             NEWTON_MAX_ITERATIONS,
-            NEWTON_TOLERANCE * r.iter().fold(0.0f64, |a, b| a.max(b.abs())) + 1e-12,
+            tolerance,
             &mut scratch.newton,
             lambda,
         );
@@ -241,36 +243,29 @@ pub(crate) fn solve(
         }
         if lambda.iter().all(|l| l.is_finite()) {
             scratch.newton_lambda.extend_from_slice(lambda);
-            // Polish: the Newton iterate's modes as the fast path's guess. Near a degenerate
-            // solution (the contacts of one rigid edge or face, whose Delassus is singular
-            // up to R) Newton stalls while the modes are right, and the exact active-set
-            // solve then finishes it, still KKT-checked.
-            if params.fast_path {
-                scratch.fast.guess.clear();
-                scratch
-                    .fast
-                    .guess
-                    .extend(contacts.iter().enumerate().map(|(i, c)| {
-                        guess_from(&scratch.newton_lambda[3 * i..3 * i + 3], c.friction)
-                    }));
-                let res = fast_path::solve(
-                    n_mat,
-                    r,
-                    contacts,
-                    params.regularization,
-                    POLISH,
-                    &mut scratch.fast,
-                    lambda,
-                );
-                stats.fast_path_attempts += res.attempts;
-                if res.accepted {
-                    stats.path = SolvePath::Newton;
-                    stats.fixed_point_converged = true;
-                    finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
-                    return Ok(stats);
-                }
-                lambda.copy_from_slice(&scratch.newton_lambda);
+            // Where Newton on the impulses stalled (the contacts of a rigid edge or face,
+            // whose coupled slips make its Jacobian singular but for R), the same equations
+            // in the bodies' velocities, from its iterate.
+            start_in_cones(contacts, &scratch.warm, true, lambda);
+            let res = factored::solve(
+                n_mat,
+                r,
+                contacts,
+                params.regularization,
+                FACTORED_MAX_ITERATIONS,
+                tolerance,
+                &mut scratch.factored,
+                &mut scratch.primal,
+                lambda,
+            );
+            stats.newton_iterations += res.iterations;
+            if res.converged {
+                stats.path = SolvePath::Newton;
+                stats.fixed_point_converged = true;
+                finish_stats(n_mat, r, contacts, params, lambda, &mut stats);
+                return Ok(stats);
             }
+            lambda.copy_from_slice(&scratch.newton_lambda);
         }
     }
     if params.primal {
