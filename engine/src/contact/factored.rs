@@ -108,9 +108,16 @@ pub(crate) fn solve(
         return result;
     }
     let v_scale = r.iter().fold(0.0f64, |a, b| a.max(b.abs())).max(1e-12);
+    // The velocity error at u, once p holds u's evaluation (its bounds in `s.bounds`).
+    let mut evaluated = None;
     loop {
-        coulomb_bounds(p, contacts, &mut s.bounds);
-        let error = p.evaluate(&s.bounds, true);
+        let error = match evaluated.take() {
+            Some(error) => error,
+            None => {
+                coulomb_bounds(p, contacts, &mut s.bounds);
+                p.evaluate(&s.bounds, true)
+            }
+        };
         if !error.is_finite() {
             return result;
         }
@@ -153,7 +160,11 @@ pub(crate) fn solve(
         s.grad.extend_from_slice(&p.grad);
         p.move_along(1.0);
         coulomb_bounds(p, contacts, &mut s.trial_bounds);
-        if p.evaluate(&s.trial_bounds, false) <= FULL_STEP_GAIN * error {
+        let trial = p.evaluate(&s.trial_bounds, true);
+        if trial <= FULL_STEP_GAIN * error {
+            // Kept: its evaluation is the next iteration's.
+            std::mem::swap(&mut s.bounds, &mut s.trial_bounds);
+            evaluated = Some(trial);
             continue;
         }
         p.u.copy_from_slice(&s.u);
