@@ -274,18 +274,22 @@ impl PrimalScratch {
         let du: f64 = d.iter().zip(&s.u).map(|(a, b)| a * b).sum();
         let dd: f64 = d.iter().map(|a| a * a).sum();
         let slope0: f64 = d.iter().zip(&s.grad).map(|(a, b)| a * b).sum();
+        let (reg, y0, ad) = (&s.reg, &s.y0, &s.ad);
+        let mut slope_at = |alpha: f64| {
+            PrimalQp::slope(
+                bounds,
+                reg,
+                y0,
+                ad,
+                du,
+                dd,
+                alpha,
+                &mut s.y_trial,
+                &mut s.lam,
+            )
+        };
         let mut alpha = 1.0;
-        let mut hi_slope = PrimalQp::slope(
-            bounds,
-            &s.reg,
-            &s.y0,
-            &s.ad,
-            du,
-            dd,
-            1.0,
-            &mut s.y_trial,
-            &mut s.lam,
-        );
+        let mut hi_slope = slope_at(1.0);
         if slope0 < 0.0 && hi_slope > 0.0 {
             // Illinois regula falsi on [0, 1].
             let (mut lo, mut hi, mut lo_slope) = (0.0f64, 1.0f64, slope0);
@@ -295,17 +299,7 @@ impl PrimalScratch {
                 if !(alpha > lo && alpha < hi) {
                     alpha = 0.5 * (lo + hi);
                 }
-                let sl = PrimalQp::slope(
-                    bounds,
-                    &s.reg,
-                    &s.y0,
-                    &s.ad,
-                    du,
-                    dd,
-                    alpha,
-                    &mut s.y_trial,
-                    &mut s.lam,
-                );
+                let sl = slope_at(alpha);
                 if sl.abs() <= LINE_SEARCH_SLOPE * slope0.abs() || hi - lo <= 1e-14 {
                     break;
                 }
