@@ -51,7 +51,7 @@ impl FastPathScratch {
         self.cols.reserve(3 * m);
         self.rows.reserve(3 * m);
         self.lu.reserve(3 * m);
-        // One entry an attempt: the solve's budgets are at most 20.
+        // One entry an attempt: the solve allows 4 (room for more).
         self.tried.reserve(32);
     }
 }
@@ -82,16 +82,6 @@ pub(crate) struct FastPathResult {
     pub turned_only: bool,
 }
 
-/// How long the fast path tries guesses.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Attempts {
-    /// Most guesses.
-    pub max: u32,
-    /// Stop as soon as the only corrections left are turned slip directions (hand them to
-    /// the Newton iteration).
-    pub until_turned: bool,
-}
-
 /// Slip speed, relative to the largest free contact velocity |r|, below which a sliding
 /// contact counts as at rest (impending slip): the Newton iteration's velocity tolerance.
 const IMPENDING_SLIP: f64 = 1e-6;
@@ -101,14 +91,15 @@ const IMPENDING_SLIP: f64 = 1e-6;
 /// on the normal impulses) is from exact Coulomb friction.
 const DIRECTION_TOLERANCE: f64 = 1e-6;
 
-/// Tries up to `budget.max` guesses, starting from `scratch.guess`. Writes the last attempt's
-/// impulses to `lambda` (3 per contact) whether accepted or not.
+/// Tries up to `max_attempts` guesses, starting from `scratch.guess`, and stops as soon as
+/// the only corrections left are turned slip directions (they are the Newton iteration's).
+/// Writes the last attempt's impulses to `lambda` (3 per contact) whether accepted or not.
 pub(crate) fn solve(
     n_mat: &[f64],
     r: &[f64],
     contacts: &[Contact],
     regularization: f64,
-    budget: Attempts,
+    max_attempts: u32,
     scratch: &mut FastPathScratch,
     lambda: &mut [f64],
 ) -> FastPathResult {
@@ -125,7 +116,7 @@ pub(crate) fn solve(
     let mut refusal = None;
     let mut turned_only = false;
     scratch.tried.clear();
-    while attempts < budget.max {
+    while attempts < max_attempts {
         scratch.tried.push(modes_hash(&scratch.guess));
         attempts += 1;
         lambda.iter_mut().for_each(|l| *l = 0.0);
@@ -195,7 +186,7 @@ pub(crate) fn solve(
         // only linearly (each attempt a new LU), where the Newton iteration that follows
         // converges quadratically from this attempt. The other corrections are discrete
         // (a mode changes) and usually finish within an attempt or two.
-        if budget.until_turned && turned_only {
+        if turned_only {
             break;
         }
         // A mode change back to modes already tried is a cycle (the corrections of the
@@ -334,16 +325,12 @@ mod tests {
             friction: 0.5,
             restitution: 0.0,
         }];
-        let once = Attempts {
-            max: 1,
-            until_turned: true,
-        };
         let run = |guess: Guess| {
             let mut scratch = FastPathScratch::default();
             scratch.reserve(1);
             scratch.guess.push(guess);
             let mut lambda = [0.0; 3];
-            let res = solve(&n_mat, &r, &contacts, 0.0, once, &mut scratch, &mut lambda);
+            let res = solve(&n_mat, &r, &contacts, 0.0, 1, &mut scratch, &mut lambda);
             (res, lambda)
         };
         let (turned, _) = run(Guess::Slide([-0.8, -0.6]));

@@ -18,7 +18,7 @@
 
 use super::conic::{ConicResult, ConicSolver};
 use super::factored::{self, FactoredScratch};
-use super::fast_path::{self, Attempts, FastPathScratch, Guess};
+use super::fast_path::{self, FastPathScratch, Guess};
 use super::lagged::{self, LaggedScratch};
 use super::newton::{self, NewtonScratch};
 use super::primal::{PrimalQp, PrimalScratch};
@@ -106,10 +106,7 @@ fn gather(n_mat: &[f64], r: &[f64], contacts: &[Contact], s: &mut SolveScratch) 
 /// correction, is the common case; beyond that, or for a turned slip direction, the Newton
 /// iteration is cheaper (measured: a turned direction's guesses cost the icosahedron gait's
 /// solves at 1/60 s a fifth of their instructions).
-const FIRST_GUESS: Attempts = Attempts {
-    max: 4,
-    until_turned: true,
-};
+const FIRST_GUESS: u32 = 4;
 
 /// Most semismooth Newton steps before the primal lagged cone takes over: a converging
 /// iteration takes 3-5 (quadratic near the answer); one that has not converged by 10 is
