@@ -1,7 +1,7 @@
 //! The lagged-cone QP solved in its primal (velocity) form by Newton's method: globally
 //! convergent, a handful of small dense solves, for the steps where the fast path's active-set
-//! guess and the Alart-Curnier Newton iteration both fail (slip that turns, contacts of one
-//! rigid face whose Delassus operator is singular up to R).
+//! guess, the Alart-Curnier Newton iteration and its factored form ([`super::factored`], which
+//! uses this formulation with each bound its own contact's) all fail.
 //!
 //! With N = A A^T (a pivoted Cholesky factor, A is 3m x k, k = rank N <= 3m) and R = eps diag N,
 //! the dual QP of one lagged-cone iteration,
