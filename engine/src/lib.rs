@@ -57,7 +57,7 @@ pub use force::{AnchorPoint, Attachment, ForceCallback, MovingPoint, Spring, Wre
 pub use inertia::principal_axes;
 pub use mass::MassProperties;
 pub use model::{Model, ModelBuilder, STANDARD_GRAVITY};
-pub use scheme::{Scheme, Stepping};
+pub use scheme::{GAP_TOLERANCE_RANGE_M, IMPACT_SPEED_RANGE_M_S, Scheme, Stepping};
 pub use shape::{ConvexPolyhedron, Face, Shape};
 pub use state::{BodyState, ContactMemory, State};
 pub use world::{Energy, StageTimes, StepStats, Workspace, World};

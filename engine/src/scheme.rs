@@ -70,6 +70,12 @@ impl Scheme {
     }
 }
 
+/// The allowed `Stepping::gap_tolerance`, m.
+pub const GAP_TOLERANCE_RANGE_M: (f64, f64) = (1e-12, 1e-3);
+
+/// The allowed `Stepping::impact_speed`, m/s.
+pub const IMPACT_SPEED_RANGE_M_S: (f64, f64) = (0.0, 100.0);
+
 /// Parameters of the time stepping.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stepping {
@@ -103,14 +109,10 @@ impl Default for Stepping {
 impl Stepping {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), BuildError> {
-        crate::error::check::within(
-            "stepping.gap_tolerance",
-            self.gap_tolerance,
-            1e-12,
-            1e-3,
-            "m",
-        )?;
-        crate::error::check::non_negative("stepping.impact_speed", self.impact_speed, "m/s")?;
+        let (lo, hi) = GAP_TOLERANCE_RANGE_M;
+        crate::error::check::within("stepping.gap_tolerance", self.gap_tolerance, lo, hi, "m")?;
+        let (lo, hi) = IMPACT_SPEED_RANGE_M_S;
+        crate::error::check::within("stepping.impact_speed", self.impact_speed, lo, hi, "m/s")?;
         if self.max_impacts_per_step == 0 {
             return Err(BuildError::OutOfRange {
                 field: "stepping.max_impacts_per_step".into(),

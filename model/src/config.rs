@@ -386,10 +386,34 @@ pub struct SimConfig {
     /// default) or `euler` (first-order velocity-level stepping).
     #[serde(default = "default_scheme")]
     pub scheme: String,
+    /// Midpoint scheme: whether an impact inside a step is localised (the step redone up to
+    /// the instant the features meet); default true. Off, the speculative contact lands
+    /// every feature within the step, at first order in h.
+    #[serde(default = "default_localize_impacts")]
+    pub localize_impacts: bool,
+    /// Midpoint scheme: the localisation stops once the closing gap is within this, in m,
+    /// [1e-12, 1e-3]; default 1e-6. Looser is faster at large steps (fewer redone sub-steps)
+    /// and places each impact up to this far from where the features meet.
+    #[serde(default = "default_gap_tolerance")]
+    pub gap_tolerance: f64,
+    /// Midpoint scheme: features closing slower than this are not localised, in m/s,
+    /// [0, 100]; default 0.05. The speculative contact lands them instead, at a cost in
+    /// energy below 1/2 m v^2 of this speed.
+    #[serde(default = "default_impact_speed")]
+    pub impact_speed: f64,
 }
 
 fn default_scheme() -> String {
     "midpoint".into()
+}
+fn default_localize_impacts() -> bool {
+    polyroll_engine::Stepping::default().localize_impacts
+}
+fn default_gap_tolerance() -> f64 {
+    polyroll_engine::Stepping::default().gap_tolerance
+}
+fn default_impact_speed() -> f64 {
+    polyroll_engine::Stepping::default().impact_speed
 }
 
 fn default_dt() -> f64 {
@@ -424,6 +448,9 @@ impl Default for SimConfig {
             initial_angular_velocity: [0.0; 3],
             sample_rate: default_rate(),
             scheme: default_scheme(),
+            localize_impacts: default_localize_impacts(),
+            gap_tolerance: default_gap_tolerance(),
+            impact_speed: default_impact_speed(),
         }
     }
 }
@@ -790,6 +817,10 @@ impl Config {
             )?;
         }
         check_range("sim.sample_rate", s.sample_rate, 1e-9, 1e5, "Hz")?;
+        let (lo, hi) = polyroll_engine::GAP_TOLERANCE_RANGE_M;
+        check_range("sim.gap_tolerance", s.gap_tolerance, lo, hi, "m")?;
+        let (lo, hi) = polyroll_engine::IMPACT_SPEED_RANGE_M_S;
+        check_range("sim.impact_speed", s.impact_speed, lo, hi, "m/s")?;
         if polyroll_engine::Scheme::from_name(&s.scheme).is_none() {
             return Err(ModelError::range(
                 "sim.scheme",

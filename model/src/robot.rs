@@ -137,6 +137,9 @@ impl Robot {
         })?;
         let mut b = ModelBuilder::new().stepping(polyroll_engine::Stepping {
             scheme,
+            localize_impacts: config.sim.localize_impacts,
+            gap_tolerance: config.sim.gap_tolerance,
+            impact_speed: config.sim.impact_speed,
             ..Default::default()
         })?;
         let ground = b.add_body(

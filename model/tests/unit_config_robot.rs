@@ -87,9 +87,23 @@ fn defaults_are_the_documented_ones() {
         ([0.0; 3], [0.0; 3])
     );
     assert_eq!(s.scheme, "midpoint");
+    assert_eq!(
+        (s.localize_impacts, s.gap_tolerance, s.impact_speed),
+        (true, 1e-6, 0.05)
+    );
     assert!(c.robust.is_none());
 
     let r = Robot::build(&c).unwrap();
+    let engine = polyroll_model::engine::Stepping::default();
+    let st = r.model.stepping();
+    assert_eq!(
+        (st.localize_impacts, st.gap_tolerance, st.impact_speed),
+        (
+            engine.localize_impacts,
+            engine.gap_tolerance,
+            engine.impact_speed
+        )
+    );
     let Some(Suspension::Spring {
         stiffness, damping, ..
     }) = r.drive.as_ref().map(|d| &d.suspension)
@@ -141,6 +155,11 @@ fn ranges_are_enforced_at_their_documented_ends() {
         vec!["sim.dt=1e-5"],
         vec!["sim.dt=0.05"],
         vec!["sim.duration=1e5"],
+        vec!["sim.gap_tolerance=1e-12"],
+        vec!["sim.gap_tolerance=1e-3"],
+        vec!["sim.impact_speed=0"],
+        vec!["sim.impact_speed=100"],
+        vec!["sim.localize_impacts=false"],
     ]
     .into_iter()
     .map(|v| v.into_iter().map(String::from).collect())
@@ -178,6 +197,20 @@ fn ranges_are_enforced_at_their_documented_ends() {
         ("sim.dt=9e-6", "sim.dt", 9e-6, "[1e-5,"),
         ("sim.duration=0", "sim.duration", 0.0, "100000]"),
         ("sim.sample_rate=0", "sim.sample_rate", 0.0, "Hz"),
+        ("sim.gap_tolerance=0", "sim.gap_tolerance", 0.0, "[1e-12,"),
+        (
+            "sim.gap_tolerance=0.002",
+            "sim.gap_tolerance",
+            0.002,
+            "0.001] m",
+        ),
+        ("sim.impact_speed=-0.1", "sim.impact_speed", -0.1, "[0,"),
+        (
+            "sim.impact_speed=101",
+            "sim.impact_speed",
+            101.0,
+            "100] m/s",
+        ),
         ("mass.radius=0.31", "mass.radius", 0.31, "(0,"),
     ] {
         let e = error(BASE, &[set]);
@@ -501,4 +534,22 @@ fn the_mass_starts_below_its_rest_point_on_a_slope() {
         - DVec3::new(0.0, 0.0, 1.2 * STANDARD_GRAVITY / 150.0);
     let x_m = r.state.bodies[r.mass.unwrap().0].position;
     assert!((x_m - want).length() < TOL, "{x_m:?} vs {want:?}");
+}
+
+/// `sim.localize_impacts`, `sim.gap_tolerance` and `sim.impact_speed` reach the engine's
+/// stepping as given, for the midpoint scheme.
+#[test]
+fn the_impact_localisation_fields_reach_the_engine() {
+    let r = build(
+        BASE,
+        &[
+            "sim.localize_impacts=false",
+            "sim.gap_tolerance=2.5e-5",
+            "sim.impact_speed=0.2",
+        ],
+    )
+    .unwrap();
+    let st = r.model.stepping();
+    assert!(!st.localize_impacts);
+    assert_eq!((st.gap_tolerance, st.impact_speed), (2.5e-5, 0.2));
 }
