@@ -66,6 +66,8 @@ def test_trajectory_is_the_cli_csv(cli, tmp_path):
 @pytest.mark.parametrize("key,value", [
     ("ground.friction", -1.0),
     ("sim.dt", 0.0),
+    ("sim.gap_tolerance", 0.0),
+    ("sim.impact_speed", -1.0),
     ("drive.omega", float("nan")),
     ("frame.nonsense", 1.0),
 ])
