@@ -392,8 +392,9 @@ pub struct SimConfig {
     #[serde(default = "default_localize_impacts")]
     pub localize_impacts: bool,
     /// Midpoint scheme: the localisation stops once the closing gap is within this, in m,
-    /// [1e-12, 1e-3]; default 1e-6. Looser is faster at large steps (fewer redone sub-steps)
-    /// and places each impact up to this far from where the features meet.
+    /// [1e-12, 1e-3]; default 1e-6. Looser mostly redoes fewer sub-steps at large steps
+    /// (docs/performance.md, session 15), and places each impact up to this far from where
+    /// the features meet.
     #[serde(default = "default_gap_tolerance")]
     pub gap_tolerance: f64,
     /// Midpoint scheme: features closing slower than this are not localised, in m/s,
