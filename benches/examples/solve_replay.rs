@@ -7,11 +7,14 @@
 //!     cargo run --release -p polyroll-benches --example solve_replay -- replay solves.json
 //!
 //! `replay` prints the solves, the share each path finished, the Newton steps and fast-path
-//! attempts, and the time a solve; under valgrind's callgrind, the instructions of
+//! attempts, and the time a solve; then, by number of contacts and path (Newton's answers
+//! split by whether its factored form finished them), the share of the solves and of the
+//! solve time; under valgrind's callgrind, the instructions of
 //! `ImpulseSolver::solve` divided by the solves are the figure to compare between builds.
 
 use polyroll_benches::preset_world;
 use polyroll_engine::{ContactParams, ImpulseSolver, RecordedSolve, SolvePath};
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -60,9 +63,13 @@ fn replay(file: &str) -> Result<(), Box<dyn std::error::Error>> {
     let mut solver = ImpulseSolver::new();
     let mut paths = [0usize; 4];
     let (mut newton, mut attempts) = (0u64, 0u64);
+    // (contacts, path) => (solves, ns): where the solve time goes.
+    let mut kinds: BTreeMap<(usize, usize), (usize, u128)> = BTreeMap::new();
     let clock = Instant::now();
     for s in &solves {
+        let start = Instant::now();
         let stats = solver.solve(&s.problem, &params, &s.warm_start)?;
+        let ns = start.elapsed().as_nanos();
         let path = match stats.path {
             SolvePath::NoContact | SolvePath::FastPath => 0,
             SolvePath::Newton => 1,
@@ -72,6 +79,16 @@ fn replay(file: &str) -> Result<(), Box<dyn std::error::Error>> {
         paths[path] += 1;
         newton += u64::from(stats.newton_iterations);
         attempts += u64::from(stats.fast_path_attempts);
+        // Newton's answers split by whether the factored iteration had to finish them.
+        let kind = match path {
+            1 if stats.factored_iterations > 0 => 2,
+            1 => 1,
+            p if p >= 2 => p + 1,
+            p => p,
+        };
+        let entry = kinds.entry((s.problem.contacts.len(), kind)).or_default();
+        entry.0 += 1;
+        entry.1 += ns;
     }
     let n = solves.len().max(1) as f64;
     let share = |k: usize| 100.0 * paths[k] as f64 / n;
@@ -85,5 +102,18 @@ fn replay(file: &str) -> Result<(), Box<dyn std::error::Error>> {
         share(3),
         1e6 * clock.elapsed().as_secs_f64() / n
     );
+    let total_ns = kinds.values().map(|(_, ns)| ns).sum::<u128>().max(1) as f64;
+    println!("by contacts and path: solves (share of the solves, of the solve time), mean us");
+    const NAMES: [&str; 5] = ["fast path", "Newton", "factored", "primal", "clarabel"];
+    for (&(contacts, kind), &(count, ns)) in &kinds {
+        println!(
+            "  {contacts} {}, {}: {count} ({:.1} %, {:.1} %), {:.2} us",
+            if contacts == 1 { "contact" } else { "contacts" },
+            NAMES[kind],
+            100.0 * count as f64 / n,
+            100.0 * ns as f64 / total_ns,
+            1e-3 * ns as f64 / count as f64
+        );
+    }
     Ok(())
 }

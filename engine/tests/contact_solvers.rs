@@ -269,3 +269,57 @@ fn one_fixed_point_iteration_is_enough_from_the_fixed_point() {
         "{l:?}"
     );
 }
+
+/// A recorded solve of icosahedron-rolling at 1/60 s (`solve_replay record icosahedron-rolling
+/// 1/60 30 FILE`, solve 319 of 3 369): a triangular face nearly at rest, whose friction split
+/// only R fixes. Newton on the impulses stalls there, within a few times its tolerance, and the
+/// factored iteration in the bodies' velocities finishes the solve; the statistics count its
+/// steps apart. The answer is clarabel's to 1e-5 |r| in every contact velocity, and a contact
+/// slides, slower than 1e-4 |r|: the impending-slip degeneracy behind 1.6-4.1 % of the
+/// icosahedra's 1/60 s solves (docs/performance.md, session 16).
+#[test]
+fn a_face_nearly_at_rest_is_finished_by_the_factored_iteration() {
+    let text = include_str!("fixtures/face_nearly_at_rest.json");
+    let recorded: polyroll_engine::RecordedSolve = serde_json::from_str(text).expect("fixture");
+    let problem = &recorded.problem;
+    let mut solver = ImpulseSolver::new();
+    let stats = solver
+        .solve(problem, &ContactParams::default(), &recorded.warm_start)
+        .expect("solve");
+    assert_eq!(stats.path, SolvePath::Newton, "{stats:?}");
+    assert!(stats.fixed_point_converged, "{stats:?}");
+    assert!(
+        stats.factored_iterations > 0 && stats.newton_iterations > stats.factored_iterations,
+        "{stats:?}"
+    );
+    let l = solver.impulses().to_vec();
+    let lc = solve(problem, &clarabel_only(), SolvePath::Clarabel);
+    let (n_mat, r) = (&problem.delassus, &problem.free_velocity);
+    let dim = r.len();
+    let v_scale = r.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let eps = ContactParams::default().regularization;
+    let mut slowest_slide = f64::INFINITY;
+    for row in 0..dim {
+        let dw: f64 = (0..dim)
+            .map(|j| n_mat[j * dim + row] * (l[j] - lc[j]))
+            .sum();
+        assert!(
+            dw.abs() <= 1e-5 * v_scale,
+            "row {row}: contact velocity differs from clarabel's by {dw:e}"
+        );
+    }
+    let w = |k: usize| -> f64 {
+        r[k] + eps * n_mat[k * dim + k] * l[k]
+            + (0..dim).map(|j| n_mat[j * dim + k] * l[j]).sum::<f64>()
+    };
+    for (i, c) in problem.contacts.iter().enumerate() {
+        let (ln, lt) = (l[3 * i], l[3 * i + 1].hypot(l[3 * i + 2]));
+        if ln > 0.0 && lt >= c.friction * ln * (1.0 - 1e-6) {
+            slowest_slide = slowest_slide.min(w(3 * i + 1).hypot(w(3 * i + 2)));
+        }
+    }
+    assert!(
+        slowest_slide < 1e-4 * v_scale,
+        "no contact slides slower than 1e-4 |r|: {slowest_slide:e} m/s"
+    );
+}

@@ -298,8 +298,11 @@ pub struct SolveStats {
     pub fast_path_attempts: u32,
     /// Why the fast path's last guess was refused (when it was).
     pub fast_path_refusal: Option<Refusal>,
-    /// Semismooth Newton steps taken.
+    /// Semismooth Newton steps taken (on the impulses, then in the bodies' velocities).
     pub newton_iterations: u32,
+    /// Of which the factored iteration's, in the bodies' velocities ([`factored`]): run
+    /// only when Newton on the impulses stalled.
+    pub factored_iterations: u32,
     /// Lagged-cone iterations (QPs solved, by the primal Newton solver or clarabel).
     pub fixed_point_iterations: u32,
     /// Whether the answer is a fixed point of the lagged cone to its tolerance (always, for

@@ -259,6 +259,7 @@ pub(crate) fn solve(
                 lambda,
             );
             stats.newton_iterations += res.iterations;
+            stats.factored_iterations = res.iterations;
             if res.converged {
                 stats.path = SolvePath::Newton;
                 stats.fixed_point_converged = true;
