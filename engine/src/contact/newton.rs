@@ -14,6 +14,13 @@
 //! an Armijo line search on 1/2 ||F||^2. Near the solution convergence is quadratic; the step
 //! reports its residual and whether it met the tolerance, and the caller checks the result.
 //!
+//! One exception to "the active piece": a contact whose z lies inside its disc by less than
+//! [`SLIDE_BAND`] of the radius takes the slide piece's derivative. Its answer is then usually
+//! on the cone's edge (impending slip: the contacts of a face nearly at rest, whose friction
+//! split only R fixes), and the stick piece, which asks for w_t = 0, throws the iterate across
+//! the edge and back. F itself, the line search and the acceptance stay exact, so the answers
+//! meet the same tolerance.
+//!
 //! (N, r, mu, lambda start) => (lambda, converged)
 
 use super::Contact;
@@ -61,12 +68,22 @@ impl NewtonScratch {
     }
 }
 
+/// The band inside the friction disc, as a fraction of its radius mu max(0, a), in which a
+/// contact's Jacobian is the slide piece's (module doc). Measured on the recorded solves, in
+/// instructions a solve: 1e-3 cuts icosahedron-rolling's 1/60 s solves by 5.6 % and its 1 ms
+/// ones by 6.5 %, seed-icosahedron-manual's and prototype-rolling's at 1/60 s by 2.4 and
+/// 3.2 % (one of icosahedron-rolling's 3 369 then goes on to the primal lagged cone). 1e-4
+/// cuts them by 3.5, 3.2 and 1.1 %; 1e-2 sends 0.1 % on to the primal lagged cone; 1e-1 costs
+/// 22-57 % more. A band that grows with the residual costs more at every width tried.
+const SLIDE_BAND: f64 = 1e-3;
+
 /// The piece of a contact's tangential residual F_t that holds at the iterate.
 #[derive(Clone, Copy)]
 enum Tangent {
     /// Inside the cone: F_t = rho w_t.
     Stick,
-    /// At the cone's edge: F_t = lambda_t - b z / |z|, with u = z / |z| and q = b / |z|.
+    /// At the cone's edge: F_t = lambda_t - b z / |z|, with u = z / |z| and q = b / |z|
+    /// (for the Jacobian, also within [`SLIDE_BAND`] inside it, where q is slightly above 1).
     Slide { u1: f64, u2: f64, q: f64 },
     /// No friction bound (b = 0): F_t = lambda_t.
     Free,
@@ -263,7 +280,7 @@ pub(crate) fn solve(
             );
             let b = mu * a.max(0.0);
             let zn = crate::math::planar_norm(z1, z2);
-            let tangent = if zn <= b && b > 0.0 {
+            let tangent = if zn <= (1.0 - SLIDE_BAND) * b && b > 0.0 {
                 // Stick: F_t = rho w_t.
                 Tangent::Stick
             } else if b > 0.0 {
