@@ -323,3 +323,67 @@ fn a_face_nearly_at_rest_is_finished_by_the_factored_iteration() {
         "no contact slides slower than 1e-4 |r|: {slowest_slide:e} m/s"
     );
 }
+
+/// A triangular face landing tilted, its vertices 0, 0.13 and 0.29 mm above the ground at
+/// 1/60 s (scaled with h at 1 ms), its normal rows biased by the speculative targets
+/// u_n >= -phi / t_c (t_c = h / 2) of the assembly, and slow enough for mu = 0.5 to hold it.
+/// With the contact points at the vertices' feet on the plane (as detection places them),
+/// the rigid body sticks: the fast path takes the solve and every contact is inside its cone
+/// by a tenth of it. With the points at the vertices themselves (lever arms phi_i apart along
+/// n), sticking asks for slips of order |w| phi that only R resolves, and exact Coulomb slides
+/// a contact at its cone's edge: the degeneracy that held the icosahedra's 1/60 s solves to
+/// Newton and the factored iteration (docs/performance.md, session 17).
+#[test]
+fn a_tilted_face_sticks_when_its_contacts_are_the_vertices_feet() {
+    let feet = [
+        DVec3::new(0.2, 0.0, -0.15),
+        DVec3::new(-0.1, 0.17, -0.15),
+        DVec3::new(-0.1, -0.17, -0.15),
+    ];
+    let (v, w) = (DVec3::new(0.03, -0.02, -0.3), DVec3::new(0.4, -0.3, 0.2));
+    let mu = 0.5;
+    for h in [1e-3, 1.0 / 60.0] {
+        let gaps = [0.0, 1.3e-4, 2.9e-4].map(|g| g * h * 60.0);
+        let vertices: Vec<DVec3> = feet
+            .iter()
+            .zip(gaps)
+            .map(|(p, g)| *p + g * DVec3::Z)
+            .collect();
+        let problem = |points: &[DVec3]| {
+            let mut r = rigid_free_velocity(points, v, w);
+            for (i, g) in gaps.iter().enumerate() {
+                r[3 * i] += g / (0.5 * h);
+            }
+            ImpulseProblem {
+                delassus: rigid_delassus(points, 1.3, DVec3::new(0.02, 0.025, 0.03)),
+                free_velocity: r,
+                contacts: (0..3).map(|i| contact(i, mu)).collect(),
+            }
+        };
+        // The largest |lambda_t| / (mu lambda_n) of the answer.
+        let usage = |l: &[f64]| {
+            (0..3)
+                .map(|i| l[3 * i + 1].hypot(l[3 * i + 2]) / (mu * l[3 * i]))
+                .fold(0.0f64, f64::max)
+        };
+        let mut solver = ImpulseSolver::new();
+        let stats = solver
+            .solve(&problem(&feet), &ContactParams::default(), &[])
+            .expect("solve");
+        assert_eq!(stats.path, SolvePath::FastPath, "h {h}: {stats:?}");
+        let l = solver.impulses().to_vec();
+        assert!(l.iter().step_by(3).all(|&ln| ln > 0.0), "h {h}: {l:?}");
+        assert!(usage(&l) < 0.9, "h {h}: friction usage {}", usage(&l));
+
+        let stats = solver
+            .solve(&problem(&vertices), &ContactParams::default(), &[])
+            .expect("solve");
+        assert!(stats.fixed_point_converged, "h {h}: {stats:?}");
+        let l = solver.impulses().to_vec();
+        assert!(
+            usage(&l) > 1.0 - 1e-6,
+            "h {h}: at the vertices, friction usage {}",
+            usage(&l)
+        );
+    }
+}

@@ -100,8 +100,8 @@ pub(crate) fn detect(
                     if base + n_a.dot(*v) >= threshold + slack {
                         continue;
                     }
-                    let p = sa.position + sa.orientation * *v;
-                    push(p, n, n.dot(p) - d, k);
+                    let (p, gap) = vertex_on_plane(sa.position + sa.orientation * *v, n, d);
+                    push(p, n, gap, k);
                 }
             }
             PairKind::SphereHalfSpace => {
@@ -161,6 +161,25 @@ fn plane(body: &BodyState, normal: DVec3, offset: f64) -> (DVec3, f64) {
     (n, n.dot(body.position) + offset)
 }
 
+/// A polyhedron vertex at `p` (world) against the plane n . x = d: its contact point, the
+/// vertex's foot p - phi n on the plane, where it lands, and its gap phi = n . p - d.
+///
+/// The foot, not the vertex itself, so that the contacts of a face or an edge lie in the
+/// plane. Their Jacobian rows then span the normal velocities of a rigid motion with no
+/// tangential part: the speculative targets u_n = -phi_i / t_c of a tilted face (vertices at
+/// different heights phi_i) are met by a rigid body that sticks. At the vertices, lever arms
+/// differing by phi_i along n make rigid sticking ask for tangential slips of order
+/// |w| phi (1e-5 m/s for a face 0.3 mm off the ground at 1/60 s), which only the
+/// regularisation R resolves: exact Coulomb then slides such a face at the cone's edge in
+/// directions that turn at the solver's tolerance (docs/performance.md, session 17). The
+/// normal row is the same either way (n x n = 0), and the friction's lever arm moves by
+/// phi, at most the margin plus one step's approach.
+#[inline]
+fn vertex_on_plane(p: DVec3, n: DVec3, d: f64) -> (DVec3, f64) {
+    let gap = n.dot(p) - d;
+    (p - gap * n, gap)
+}
+
 /// Lowest point of a sphere (centre c, radius r) on the plane n . x = d, and its gap.
 #[inline]
 fn sphere_on_plane(c: DVec3, radius: f64, n: DVec3, d: f64) -> (DVec3, f64) {
@@ -200,8 +219,11 @@ pub(crate) fn feature_point_gap(
             Some(Shape::HalfSpace { normal, offset }),
         ) => {
             let (n, d) = plane(sb, *normal, *offset);
-            let p = sa.position + sa.orientation * *poly.vertices().get(index)?;
-            Some((p, n.dot(p) - d))
+            Some(vertex_on_plane(
+                sa.position + sa.orientation * *poly.vertices().get(index)?,
+                n,
+                d,
+            ))
         }
         (
             PairKind::SphereHalfSpace,
@@ -327,6 +349,62 @@ mod tests {
         }
         fn vector(&mut self, r: f64) -> DVec3 {
             DVec3::new(self.range(-r, r), self.range(-r, r), self.range(-r, r))
+        }
+    }
+
+    /// A frame tilted just above the ground, some vertices inside the margin and one below
+    /// the surface: each vertex's contact point is its foot on the plane (n . p = d), at its
+    /// gap below the vertex (p + phi n is the vertex).
+    #[test]
+    fn a_vertex_contact_is_at_the_vertex_foot() {
+        let mut b = ModelBuilder::new();
+        let ground = b
+            .add_body(
+                Body::fixed("ground", Some(Shape::incline(0.0).unwrap())),
+                BodyState::at(DVec3::ZERO),
+            )
+            .unwrap();
+        let frame = b
+            .add_body(
+                solid_prism("frame", 8, 0.1, 0.3, 1.0).unwrap(),
+                BodyState::at(DVec3::ZERO),
+            )
+            .unwrap();
+        b.add_contact(frame, ground, 0.8, 0.0).unwrap();
+        let (model, mut state) = b.build();
+        let Some(Shape::Polyhedron(poly)) = &model.bodies[frame.0].shape else {
+            unreachable!()
+        };
+        let q = DQuat::from_rotation_x(0.003) * DQuat::from_rotation_y(0.002);
+        let lowest = poly
+            .vertices()
+            .iter()
+            .map(|p| (q * *p).z)
+            .fold(f64::INFINITY, f64::min);
+        state.bodies[frame.0].orientation = q;
+        state.bodies[frame.0].position = DVec3::new(0.3, -0.2, -lowest - 1e-4);
+        let still = vec![DVec3::ZERO; 2];
+        let mut out = Vec::new();
+        detect(
+            &model.pairs,
+            &model.bodies,
+            &state,
+            &still,
+            &still,
+            1.0 / 60.0,
+            model.contact.margin,
+            &mut out,
+        );
+        assert!(out.len() >= 3, "{out:?}");
+        assert!(out.iter().any(|c| c.gap < 0.0) && out.iter().any(|c| c.gap > 0.0));
+        for c in &out {
+            assert!(c.point.z.abs() <= 1e-15, "{c:?}");
+            let vertex = state.bodies[frame.0].position
+                + q * poly.vertices()[(c.feature & 0xffff_ffff) as usize];
+            assert!(
+                (c.point + c.gap * c.normal - vertex).length() <= 1e-15,
+                "{c:?}"
+            );
         }
     }
 

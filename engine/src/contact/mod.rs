@@ -178,7 +178,8 @@ pub struct Contact {
     pub body_a: usize,
     /// Body b.
     pub body_b: usize,
-    /// Contact point on body a, world frame, m.
+    /// Contact point, world frame, m: on body a's sphere, or a polyhedron vertex's foot on the
+    /// plane it meets (where it lands; `vertex_on_plane` in `contact/detect.rs` says why).
     pub point: DVec3,
     /// Unit normal, world frame, pointing from b toward a (u_n > 0 separates).
     pub normal: DVec3,
