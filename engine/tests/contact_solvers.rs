@@ -276,7 +276,10 @@ fn one_fixed_point_iteration_is_enough_from_the_fixed_point() {
 /// factored iteration in the bodies' velocities finishes the solve; the statistics count its
 /// steps apart. The answer is clarabel's to 1e-5 |r| in every contact velocity, and a contact
 /// slides, slower than 1e-4 |r|: the impending-slip degeneracy behind 1.6-4.1 % of the
-/// icosahedra's 1/60 s solves (docs/performance.md, session 16).
+/// icosahedra's 1/60 s solves in session 16. It was recorded with the contact points at the
+/// vertices, whose tilted face puts r 2e-5 m/s outside the range of N; detection now puts
+/// them at the vertices' feet, where such solves are 0-0.3 % (docs/performance.md, session
+/// 17), and the factored iteration is kept for the ones that remain.
 #[test]
 fn a_face_nearly_at_rest_is_finished_by_the_factored_iteration() {
     let text = include_str!("fixtures/face_nearly_at_rest.json");
