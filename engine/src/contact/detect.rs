@@ -4,7 +4,9 @@
 //! the ground keeps all its vertices active: the centre of pressure, the tipping moment and the
 //! pivot edge come out of the impulses exactly. The margin grows with the approach speed
 //! (phi < margin + 2 h max(0, -u_n)) so that a fast vertex is caught one step early and the
-//! speculative constraint u_n >= -phi/h stops it exactly at the surface.
+//! speculative constraint u_n >= -phi/h stops it exactly at the surface. A vertex's contact
+//! point is its foot on the plane, where it lands, so that a face's contacts are coplanar
+//! ([`vertex_on_plane`] says why).
 //!
 //! Screening. Most features of a pair are far from touching (the top vertices of a frame on
 //! the ground, the faces far from its sprung mass). A feature is only computed exactly when a
