@@ -86,6 +86,13 @@ fn primal_matches_coulomb_for_a_point_mass() {
     }
 }
 
+/// The contact points of a triangular face, m from the centre of mass (15 cm below it).
+const TRIANGLE: [DVec3; 3] = [
+    DVec3::new(0.2, 0.0, -0.15),
+    DVec3::new(-0.1, 0.17, -0.15),
+    DVec3::new(-0.1, -0.17, -0.15),
+];
+
 /// The Delassus operator of `points` (m, from the centre of mass) of one rigid body of mass m
 /// and inertia diag(i_diag) on the ground: N_ab = d_a.d_b / m + (p_a x d_a).I^-1 (p_b x d_b)
 /// with d = (z, x, y) per contact.
@@ -122,11 +129,7 @@ fn rigid_free_velocity(points: &[DVec3], v: DVec3, w: DVec3) -> Vec<f64> {
 /// slides, spins about the normal, tips or lifts.
 #[test]
 fn primal_matches_clarabel_on_a_rigid_face() {
-    let points = [
-        DVec3::new(0.2, 0.0, -0.15),
-        DVec3::new(-0.1, 0.17, -0.15),
-        DVec3::new(-0.1, -0.17, -0.15),
-    ];
+    let points = TRIANGLE;
     let n_mat = rigid_delassus(&points, 1.3, DVec3::new(0.02, 0.025, 0.03));
     let motions = [
         (DVec3::new(0.0, 0.0, -0.5), DVec3::ZERO), // presses: sticks
@@ -168,11 +171,7 @@ fn primal_matches_clarabel_on_a_rigid_face() {
 /// equals clarabel's, whichever path (fast path, Newton, primal) took it.
 #[test]
 fn every_path_agrees_on_a_rigid_face() {
-    let points = [
-        DVec3::new(0.2, 0.0, -0.15),
-        DVec3::new(-0.1, 0.17, -0.15),
-        DVec3::new(-0.1, -0.17, -0.15),
-    ];
+    let points = TRIANGLE;
     let n_mat = rigid_delassus(&points, 1.3, DVec3::new(0.02, 0.025, 0.03));
     for k in 0..40 {
         let a = k as f64 * 0.61;
@@ -338,11 +337,7 @@ fn a_face_nearly_at_rest_is_finished_by_the_factored_iteration() {
 /// Newton and the factored iteration (docs/performance.md, session 17).
 #[test]
 fn a_tilted_face_sticks_when_its_contacts_are_the_vertices_feet() {
-    let feet = [
-        DVec3::new(0.2, 0.0, -0.15),
-        DVec3::new(-0.1, 0.17, -0.15),
-        DVec3::new(-0.1, -0.17, -0.15),
-    ];
+    let feet = TRIANGLE;
     let (v, w) = (DVec3::new(0.03, -0.02, -0.3), DVec3::new(0.4, -0.3, 0.2));
     let mu = 0.5;
     for h in [1e-3, 1.0 / 60.0] {

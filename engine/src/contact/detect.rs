@@ -354,11 +354,8 @@ mod tests {
         }
     }
 
-    /// A frame tilted just above the ground, some vertices inside the margin and one below
-    /// the surface: each vertex's contact point is its foot on the plane (n . p = d), at its
-    /// gap below the vertex (p + phi n is the vertex).
-    #[test]
-    fn a_vertex_contact_is_at_the_vertex_foot() {
+    /// An octagonal frame (body 1) and the ground (body 0) in contact with mu = 0.8 (pair 0).
+    fn octagon_on_ground() -> (ModelBuilder, crate::body::BodyId) {
         let mut b = ModelBuilder::new();
         let ground = b
             .add_body(
@@ -373,6 +370,15 @@ mod tests {
             )
             .unwrap();
         b.add_contact(frame, ground, 0.8, 0.0).unwrap();
+        (b, frame)
+    }
+
+    /// A frame tilted just above the ground, some vertices inside the margin and one below
+    /// the surface: each vertex's contact point is its foot on the plane (n . p = d), at its
+    /// gap below the vertex (p + phi n is the vertex).
+    #[test]
+    fn a_vertex_contact_is_at_the_vertex_foot() {
+        let (b, frame) = octagon_on_ground();
         let (model, mut state) = b.build();
         let Some(Shape::Polyhedron(poly)) = &model.bodies[frame.0].shape else {
             unreachable!()
@@ -418,26 +424,13 @@ mod tests {
     /// detection finds the same contacts as the exhaustive one, bit for bit.
     #[test]
     fn screening_changes_no_contact() {
-        let mut b = ModelBuilder::new();
-        let ground = b
-            .add_body(
-                Body::fixed("ground", Some(Shape::incline(0.0).unwrap())),
-                BodyState::at(DVec3::ZERO),
-            )
-            .unwrap();
-        let frame = b
-            .add_body(
-                solid_prism("frame", 8, 0.1, 0.3, 1.0).unwrap(),
-                BodyState::at(DVec3::ZERO),
-            )
-            .unwrap();
+        let (mut b, frame) = octagon_on_ground();
         let ball = b
             .add_body(
                 Body::point_mass("ball", 1.0, Some(0.02)).unwrap(),
                 BodyState::at(DVec3::ZERO),
             )
             .unwrap();
-        b.add_contact(frame, ground, 0.8, 0.0).unwrap();
         b.add_containment(ball, frame, 0.3).unwrap();
         let (model, mut state) = b.build();
         let Some(Shape::Polyhedron(poly)) = &model.bodies[frame.0].shape else {
