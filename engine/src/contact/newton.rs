@@ -16,10 +16,9 @@
 //!
 //! One exception to "the active piece": a contact whose z lies inside its disc by less than
 //! [`SLIDE_BAND`] of the radius takes the slide piece's derivative. Its answer is then usually
-//! on the cone's edge (impending slip: the contacts of a face nearly at rest, whose friction
-//! split only R fixes), and the stick piece, which asks for w_t = 0, throws the iterate across
-//! the edge and back. F itself, the line search and the acceptance stay exact, so the answers
-//! meet the same tolerance.
+//! on the cone's edge (impending slip), and the stick piece, which asks for w_t = 0, throws
+//! the iterate across the edge and back. F itself, the line search and the acceptance stay
+//! exact, so the answers meet the same tolerance.
 //!
 //! (N, r, mu, lambda start) => (lambda, converged)
 
@@ -74,7 +73,9 @@ impl NewtonScratch {
 /// ones by 6.5 %, seed-icosahedron-manual's and prototype-rolling's at 1/60 s by 2.4 and
 /// 3.2 % (one of icosahedron-rolling's 3 369 then goes on to the primal lagged cone). 1e-4
 /// cuts them by 3.5, 3.2 and 1.1 %; 1e-2 sends 0.1 % on to the primal lagged cone; 1e-1 costs
-/// 22-57 % more. A band that grows with the residual costs more at every width tried.
+/// 22-57 % more. A band that grows with the residual costs more at every width tried. Since
+/// the contact points moved to the vertices' feet (session 17) it still cuts the same sets,
+/// re-recorded, by 4.2, 6.8 and 0.1 % at 1/60 s and 4.9 % at 1 ms.
 const SLIDE_BAND: f64 = 1e-3;
 
 /// The piece of a contact's tangential residual F_t that holds at the iterate.
